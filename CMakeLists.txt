@@ -1,0 +1,30 @@
+# Hyojo: native core (C++17, no Python), its pybind11 module, and the GoogleTest suite.
+cmake_minimum_required(VERSION 3.18)
+project(hyojo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(HYOJO_BUILD_PYTHON "Build the hyojo._native Python module" ON)
+option(BUILD_TESTING "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h REQUIRED)
+# Eigen hands its large products (the PCA Gram matrix) to OpenBLAS, which picks the
+# fastest kernel for the CPU at run time, so one binary is fast everywhere.
+find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
+find_package(nanoflann QUIET)
+
+add_subdirectory(native)
+
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(cpp_tests)
+endif()

@@ -1,0 +1,24 @@
+# hyojo_core: the pure C++ library; hyojo._native: the thin pybind11 layer above it.
+file(GLOB_RECURSE HYOJO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/src/*.cpp)
+add_library(hyojo_core STATIC ${HYOJO_CORE_SOURCES})
+target_include_directories(hyojo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include
+                                      PRIVATE ${LIBSVM_INCLUDE_DIR})
+target_compile_definitions(hyojo_core PUBLIC EIGEN_USE_BLAS)
+target_link_libraries(hyojo_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${OPENBLAS_LIBRARY}
+                                 PRIVATE ${LIBSVM_LIBRARY} OpenMeshCore)
+if(TARGET nanoflann::nanoflann)
+  target_link_libraries(hyojo_core PUBLIC nanoflann::nanoflann)
+endif()
+target_compile_options(hyojo_core PRIVATE -Wall -Wextra)
+
+if(HYOJO_BUILD_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB HYOJO_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+  pybind11_add_module(hyojo_native MODULE ${HYOJO_BINDING_SOURCES})
+  target_link_libraries(hyojo_native PRIVATE hyojo_core)
+  # The module lands inside the add-on package, so Blender and /usr/bin/python3 load one binary.
+  set_target_properties(hyojo_native PROPERTIES
+    OUTPUT_NAME _native
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/addon/hyojo)
+endif()
