@@ -1,0 +1,150 @@
+"""bin/hyojo: the command line. Errors are one line on stderr and exit code 2; progress on stderr."""
+import argparse
+import json
+import os
+import sys
+
+from .core.errors import HyojoError
+from .core.progress import ProgressLine
+
+
+def _write_json(data, out=None):
+    text = json.dumps(data, indent=1, ensure_ascii=False)
+    if out:
+        from .core.atomic import write_text_atomically
+        write_text_atomically(out, text + "\n")
+    else:
+        print(text)
+
+
+def cmd_build_model(args):
+    from .core.model import build_model_from_folder
+    if os.path.abspath(args.out) == os.path.abspath(args.db):
+        raise HyojoError("--out must be a file, not the database folder")
+    progress = None if args.quiet else ProgressLine("build-model")
+    model, db = build_model_from_folder(
+        args.db, progress=progress, method=args.method, components=args.components,
+        variance=args.variance, C=args.C, gamma=args.gamma, delta=args.delta)
+    if db.missing:
+        for subject, names in sorted(db.missing.items()):
+            sys.stderr.write("build-model: subject %s lacks %s; those were skipped\n" % (subject, ", ".join(names)))
+    model.save(args.out)
+    info = model.info()
+    sys.stderr.write("build-model: wrote %s (%d subjects, K=%d components, %.1f%% variance, classifier "
+                     "cross-validated accuracy %.1f%%)\n"
+                     % (args.out, len(info["subjects"]), info["components"], 100 * info["explained_variance"],
+                        100 * info["classifier"]["cv_accuracy"]))
+
+
+def _load_face(model, path):
+    from .core.meshio import read_mesh
+    mesh = read_mesh(path)
+    if mesh.vertex_count != model.vertex_count:
+        raise HyojoError("%s: %d vertices, the model's template has %d; register the face to the template first"
+                         % (path, mesh.vertex_count, model.vertex_count))
+    return mesh
+
+
+def _write_face(model, face_mesh, vertices, path):
+    from .core.meshio import write_mesh
+    offsets, indices = model.faces
+    if len(offsets) <= 1:
+        offsets, indices = face_mesh.face_offsets, face_mesh.face_indices
+    write_mesh(path, vertices, offsets, indices, face_mesh.colors)
+
+
+def cmd_generate(args):
+    from .core.model import Model
+    model = Model.load(args.model)
+    face = _load_face(model, args.face)
+    if args.frames:
+        if not args.out_dir:
+            raise HyojoError("--frames needs --out-dir for the per-frame meshes")
+        frames = model.sequence(face.vertices, args.expression, args.strength, args.frames, args.easing, args.a)
+        os.makedirs(args.out_dir, exist_ok=True)
+        progress = ProgressLine("generate")
+        for i, vertices in enumerate(frames):
+            path = os.path.join(args.out_dir, "%s_%04d.obj" % (args.expression, i))
+            _write_face(model, face, vertices, path)
+            progress((i + 1) / len(frames), "frame %d/%d" % (i + 1, len(frames)))
+        sys.stderr.write("generate: wrote %d frames to %s\n" % (len(frames), args.out_dir))
+    if args.out:
+        _write_face(model, face, model.generate(face.vertices, args.expression, args.strength), args.out)
+        sys.stderr.write("generate: wrote %s\n" % args.out)
+    if not args.out and not args.frames:
+        raise HyojoError("give --out OUT.obj, or --frames F with --out-dir DIR")
+
+
+def cmd_classify(args):
+    from .core.model import Model
+    model = Model.load(args.model)
+    neutral, face = _load_face(model, args.neutral), _load_face(model, args.face)
+    probabilities = model.classify(neutral.vertices, face.vertices)
+    best = max(probabilities, key=probabilities.get)
+    _write_json({"expression": best, "probabilities": probabilities})
+
+
+def cmd_info(args):
+    from .core.model import Model
+    _write_json(Model.load(args.model).info())
+
+
+def make_parser():
+    p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    b = sub.add_parser("build-model", help="build a model from a database folder")
+    b.add_argument("--db", required=True, help="database folder (manifest.json or SUBJECT_EXPRESSION.obj|ply)")
+    b.add_argument("--out", required=True, help="model file to write (.hyojo)")
+    b.add_argument("--method", choices=("rbf", "linear", "lda"), default="rbf",
+                   help="transfer vectors: SVM with RBF kernel (default), linear SVM, or Fisher LDA")
+    k = b.add_mutually_exclusive_group()
+    k.add_argument("--components", type=int, default=0, help="number of PCA components")
+    k.add_argument("--variance", type=float, default=0.98,
+                   help="choose components to explain this share of variance (default 0.98)")
+    b.add_argument("--C", type=float, default=0.0, help="SVM C (default: cross-validated)")
+    b.add_argument("--gamma", type=float, default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
+    b.add_argument("--delta", type=float, default=0.0,
+                   help="step length of one unit of strength in PCA units (default: each class's spread)")
+    b.add_argument("--quiet", action="store_true", help="no progress lines")
+    b.set_defaults(run=cmd_build_model)
+
+    g = sub.add_parser("generate", help="generate an expression for a neutral face in the template topology")
+    g.add_argument("--model", required=True)
+    g.add_argument("--face", required=True, help="neutral face (OBJ/PLY, template topology)")
+    g.add_argument("--expression", required=True, help="a, i, u, e, o, smile_closed, smile_open")
+    g.add_argument("--strength", type=float, default=1.0, help="q: 0 = the class mean, 1 = one step of delta further")
+    g.add_argument("--frames", type=int, default=0, help="write frames 0..F of neutral -> expression")
+    g.add_argument("--easing", choices=("sigmoid", "linear"), default="sigmoid")
+    g.add_argument("--a", type=float, default=None, help="sigmoid coefficient (paper eq. 4; default 10)")
+    g.add_argument("--out-dir", help="folder for the per-frame meshes")
+    g.add_argument("--out", help="mesh of the final expression (OBJ or PLY)")
+    g.set_defaults(run=cmd_generate)
+
+    c = sub.add_parser("classify", help="expression probabilities of a face given the same person's neutral")
+    c.add_argument("--model", required=True)
+    c.add_argument("--neutral", required=True)
+    c.add_argument("--face", required=True)
+    c.set_defaults(run=cmd_classify)
+
+    i = sub.add_parser("info", help="print what a model holds, as JSON")
+    i.add_argument("--model", required=True)
+    i.set_defaults(run=cmd_info)
+    return p
+
+
+def main(argv=None):
+    args = make_parser().parse_args(argv)
+    try:
+        args.run(args)
+    except HyojoError as error:
+        sys.stderr.write("hyojo %s: error: %s\n" % (args.command, error))
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("hyojo %s: interrupted\n" % args.command)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,206 @@
+"""Face databases: subjects x expressions in one topology, loaded into numpy for model building.
+
+Two layouts are read:
+  * a folder with manifest.json as written by make_face_db.py (``subjects[].files``), and
+  * a plain folder of ``SUBJECT_EXPRESSION.obj|ply`` files, or ``SUBJECT/EXPRESSION.obj|ply``.
+"""
+import json
+import os
+import re
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+
+from .errors import HyojoError
+from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
+from .meshio import Mesh, read_mesh
+
+MESH_EXTENSIONS = (".obj", ".ply")
+
+
+@dataclass
+class Database:
+    root: str
+    subjects: List[str]
+    neutrals: np.ndarray          # (S, V, 3) float32
+    expressions: np.ndarray       # (n, V, 3) float32
+    subject_of: np.ndarray        # (n,) row of neutrals
+    expression_of: np.ndarray     # (n,) index into LEARNT_EXPRESSIONS
+    topology: Mesh                # faces shared by every mesh (from the template or first neutral)
+    landmarks: Optional[Dict[str, List[float]]] = None  # template landmarks, when the database has them
+    units: str = "cm"
+    missing: Dict[str, List[str]] = field(default_factory=dict)  # subject -> expressions it lacks
+
+    @property
+    def vertex_count(self):
+        return self.neutrals.shape[1]
+
+    def without(self, subjects):
+        """The same database less some subjects (e.g. to hold them out for testing)."""
+        drop = set(subjects)
+        keep = [k for k, s in enumerate(self.subjects) if s not in drop]
+        rows = np.isin(self.subject_of, keep)
+        renumber = {old: new for new, old in enumerate(keep)}
+        return Database(self.root, [self.subjects[k] for k in keep], self.neutrals[keep], self.expressions[rows],
+                        np.array([renumber[s] for s in self.subject_of[rows]], np.int32), self.expression_of[rows],
+                        self.topology, self.landmarks, self.units,
+                        {s: m for s, m in self.missing.items() if s not in drop})
+
+    def expression_mesh(self, subject, expression):
+        """Vertices (V, 3) of one subject's expression, or None when it is missing."""
+        s = self.subjects.index(subject)
+        if expression == "neutral":
+            return self.neutrals[s]
+        e = LEARNT_EXPRESSIONS.index(expression)
+        rows = np.nonzero((self.subject_of == s) & (self.expression_of == e))[0]
+        return self.expressions[rows[0]] if len(rows) else None
+
+    def summary(self):
+        lines = ["%d subjects, %d expression meshes, %d vertices (%s)"
+                 % (len(self.subjects), len(self.expressions), self.vertex_count, self.units)]
+        for subject, names in sorted(self.missing.items()):
+            lines.append("subject %s lacks %s (skipped)" % (subject, ", ".join(names)))
+        return "\n".join(lines)
+
+
+def read_landmarks_json(path):
+    """{"units": .., "points": {name: [x, y, z]}} -> (points dict, units)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+        points = {str(k): [float(c) for c in v] for k, v in data["points"].items()}
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise HyojoError("%s: not a landmarks file (%s)" % (path, error)) from None
+    for name, p in points.items():
+        if len(p) != 3 or not np.all(np.isfinite(p)):
+            raise HyojoError("%s: landmark %r needs three finite coordinates" % (path, name))
+    return points, data.get("units")
+
+
+def _files_from_manifest(root):
+    path = os.path.join(root, "manifest.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            manifest = json.load(f)
+        entries = manifest["subjects"]
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        raise HyojoError("%s: not a readable database manifest (%s)" % (path, error)) from None
+    if manifest.get("kind") == "scan":
+        raise HyojoError("%s: this database holds raw scans; register them onto a template first "
+                         "(bin/hyojo build-model --db DIR --template T.obj --template-landmarks T.json)" % path)
+    files, order = {}, []
+    for k, entry in enumerate(entries):
+        subject = str(entry.get("id", "")) if isinstance(entry, dict) else ""
+        if not subject:
+            raise HyojoError("%s: subject entry %d has no id" % (path, k))
+        if subject in order:
+            raise HyojoError("%s: subject id %r appears twice" % (path, subject))
+        order.append(subject)
+        for expression, rel in dict(entry.get("files", {})).items():
+            if expression not in ALL_EXPRESSIONS:
+                raise HyojoError("%s: subject %s has unknown expression %r (known: %s)"
+                                 % (path, subject, expression, ", ".join(ALL_EXPRESSIONS)))
+            files[(subject, expression)] = os.path.join(root, rel)
+    template = manifest.get("template") or {}
+    template_mesh = os.path.join(root, template["mesh"]) if template.get("mesh") else None
+    template_landmarks = os.path.join(root, template["landmarks"]) if template.get("landmarks") else None
+    return order, files, template_mesh, template_landmarks, manifest.get("units", "cm")
+
+
+_EXPRESSION_SUFFIX = re.compile(r"^(?P<subject>.+?)_(?P<expression>%s)$"
+                                % "|".join(sorted(ALL_EXPRESSIONS, key=len, reverse=True)))
+
+
+def _files_from_folder(root):
+    files, order = {}, []
+
+    def add(subject, expression, path):
+        if (subject, expression) in files:
+            raise HyojoError("%s: subject %s has expression %r twice (also %s)"
+                             % (path, subject, expression, files[(subject, expression)]))
+        if subject not in order:
+            order.append(subject)
+        files[(subject, expression)] = path
+
+    for name in sorted(os.listdir(root)):
+        path = os.path.join(root, name)
+        stem, ext = os.path.splitext(name)
+        if os.path.isdir(path):
+            for inner in sorted(os.listdir(path)):
+                istem, iext = os.path.splitext(inner)
+                if iext.lower() in MESH_EXTENSIONS:
+                    if istem not in ALL_EXPRESSIONS:
+                        raise HyojoError("%s: unknown expression %r (name files %s)"
+                                         % (os.path.join(path, inner), istem, "|".join(ALL_EXPRESSIONS)))
+                    add(name, istem, os.path.join(path, inner))
+        elif ext.lower() in MESH_EXTENSIONS and stem != "template":
+            match = _EXPRESSION_SUFFIX.match(stem)
+            if not match:
+                raise HyojoError("%s: file name is not SUBJECT_EXPRESSION with an expression among %s"
+                                 % (path, ", ".join(ALL_EXPRESSIONS)))
+            add(match["subject"], match["expression"], path)
+    template = None
+    for ext in MESH_EXTENSIONS:
+        if os.path.exists(os.path.join(root, "template" + ext)):
+            template = os.path.join(root, "template" + ext)
+    landmarks = os.path.join(root, "template.landmarks.json")
+    return order, files, template, landmarks if os.path.exists(landmarks) else None, None
+
+
+def load_database(root, progress=None, jobs=2):
+    """Read every mesh of a database folder. Raises HyojoError naming the file or subject at fault."""
+    root = os.fspath(root)
+    if not os.path.isdir(root):
+        raise HyojoError("%s: database folder not found" % root)
+    if os.path.exists(os.path.join(root, "manifest.json")):
+        order, files, template_mesh, template_landmarks, units = _files_from_manifest(root)
+    else:
+        order, files, template_mesh, template_landmarks, units = _files_from_folder(root)
+    if not files:
+        raise HyojoError("%s: no meshes found (expected manifest.json or SUBJECT_EXPRESSION.obj|ply files)" % root)
+    for subject in order:
+        if (subject, "neutral") not in files:
+            raise HyojoError("%s: subject %s has no neutral mesh; add one or remove the subject" % (root, subject))
+    missing = {s: [e for e in LEARNT_EXPRESSIONS if (s, e) not in files] for s in order}
+    missing = {s: m for s, m in missing.items() if m}
+    if len(order) < 2:
+        raise HyojoError("%s: a model needs at least 2 subjects with a neutral, found %d" % (root, len(order)))
+
+    keys = [(s, e) for s in order for e in ALL_EXPRESSIONS if (s, e) in files]
+    meshes = {}
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:  # the native reader releases the GIL
+        for k, (key, mesh) in enumerate(zip(keys, pool.map(lambda key: read_mesh(files[key]), keys))):
+            meshes[key] = mesh
+            if progress:
+                progress((k + 1) / len(keys), "reading %s" % os.path.relpath(files[key], root))
+
+    first_key = (order[0], "neutral")
+    vertex_count = meshes[first_key].vertex_count
+    for key in keys:
+        if meshes[key].vertex_count != vertex_count:
+            raise HyojoError("%s: %d vertices, but %s has %d; all meshes must share one topology "
+                             "(register raw scans onto a template first)"
+                             % (files[key], meshes[key].vertex_count, files[first_key], vertex_count))
+
+    topology = meshes[first_key]
+    if template_mesh and os.path.exists(template_mesh):
+        template = read_mesh(template_mesh)
+        if template.vertex_count == vertex_count:
+            topology = template
+    landmarks = read_landmarks_json(template_landmarks)[0] if template_landmarks else None
+
+    expression_keys = [k for k in keys if k[1] != "neutral"]
+    return Database(
+        root=root,
+        subjects=list(order),
+        neutrals=np.stack([meshes[(s, "neutral")].vertices for s in order]),
+        expressions=np.stack([meshes[k].vertices for k in expression_keys]),
+        subject_of=np.array([order.index(s) for s, _ in expression_keys], np.int32),
+        expression_of=np.array([LEARNT_EXPRESSIONS.index(e) for _, e in expression_keys], np.int32),
+        topology=Mesh(topology.vertices, topology.face_offsets, topology.face_indices, topology.colors),
+        landmarks=landmarks,
+        units=units or "cm",
+        missing=missing,
+    )

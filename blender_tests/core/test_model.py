@@ -1,0 +1,92 @@
+"""The model on real ICT-derived faces: held-out subjects get recognisable, accurate expressions."""
+import numpy as np
+import pytest
+
+from hyojo.core.errors import HyojoError
+from hyojo.core.expressions import LEARNT_EXPRESSIONS
+from hyojo.core.model import Model, build_model
+
+HELD_OUT = ["s010", "s011"]
+
+
+@pytest.fixture(scope="module", params=["rbf", "linear", "lda"])
+def held_out_model(request, mesh_db):
+    return build_model(mesh_db.without(HELD_OUT), method=request.param)
+
+
+def test_held_out_expressions_are_recognised_and_nearest_to_the_truth(held_out_model, mesh_db):
+    model = held_out_model
+    for subject in HELD_OUT:
+        neutral = mesh_db.expression_mesh(subject, "neutral")
+        truth = {e: mesh_db.expression_mesh(subject, e) for e in LEARNT_EXPRESSIONS}
+        for expression in LEARNT_EXPRESSIONS:
+            generated = model.generate(neutral, expression, strength=1.0)
+            probabilities = model.classify(neutral, generated)
+            assert max(probabilities, key=probabilities.get) == expression, (model.method, subject, probabilities)
+            distances = {e: float(np.linalg.norm(generated - t)) for e, t in truth.items()}
+            assert min(distances, key=distances.get) == expression, (model.method, subject, expression, distances)
+
+
+def test_real_held_out_expressions_are_classified(held_out_model, mesh_db):
+    correct = 0
+    for subject in HELD_OUT:
+        neutral = mesh_db.expression_mesh(subject, "neutral")
+        for expression in LEARNT_EXPRESSIONS:
+            p = held_out_model.classify(neutral, mesh_db.expression_mesh(subject, expression))
+            correct += max(p, key=p.get) == expression
+    assert correct >= 0.85 * len(HELD_OUT) * len(LEARNT_EXPRESSIONS)
+
+
+def test_transfer_vectors_point_from_the_other_expressions_toward_their_own(held_out_model):
+    info = {e: held_out_model._m.transfer_info(e) for e in LEARNT_EXPRESSIONS}
+    for expression in LEARNT_EXPRESSIONS:
+        others = np.mean([info[e]["centroid"] for e in LEARNT_EXPRESSIONS if e != expression], axis=0)
+        toward = info[expression]["centroid"] - others
+        cosine = info[expression]["direction"] @ toward / np.linalg.norm(toward)
+        assert cosine > 0.0, (held_out_model.method, expression, cosine)
+        # Strength q moves the shape along it: further from the other expressions' mean.
+        d = [np.linalg.norm(info[expression]["centroid"] + held_out_model._m.transfer_offset(expression, q) - others)
+             for q in (0.0, 1.0, 2.0)]
+        assert d[0] < d[1] < d[2], (held_out_model.method, expression, d)
+
+
+def test_sequence_and_transition_endpoints(held_out_model, mesh_db):
+    neutral = mesh_db.expression_mesh("s010", "neutral")
+    frames = held_out_model.sequence(neutral, "a", 1.0, frames=12)
+    assert frames.shape == (13, mesh_db.vertex_count, 3)
+    assert np.array_equal(frames[0], neutral)
+    np.testing.assert_allclose(frames[-1], held_out_model.generate(neutral, "a", 1.0), atol=1e-4)
+    # The sigmoid is slow at the ends, fast in the middle.
+    steps = np.linalg.norm((frames[1:] - frames[:-1]).reshape(12, -1), axis=1)
+    assert steps[0] < steps[6] and steps[-1] < steps[6]
+    chain = held_out_model.transition(neutral, "a", "i", frames=6)
+    np.testing.assert_allclose(chain[0], held_out_model.generate(neutral, "a"), atol=1e-4)
+    np.testing.assert_allclose(chain[-1], held_out_model.generate(neutral, "i"), atol=1e-4)
+
+
+def test_save_load_round_trip(tmp_path, held_out_model, mesh_db):
+    path = tmp_path / "m.hyojo"
+    held_out_model.save(path)
+    back = Model.load(path)
+    assert back.info() == held_out_model.info()
+    neutral = mesh_db.expression_mesh("s011", "neutral")
+    for e in LEARNT_EXPRESSIONS:
+        assert np.array_equal(back.generate(neutral, e, 1.5), held_out_model.generate(neutral, e, 1.5))
+    assert back.landmarks.keys() == held_out_model.landmarks.keys() and "glabella" in back.landmarks
+
+
+def test_views_share_model_memory(held_out_model):
+    basis = held_out_model.basis
+    assert not basis.flags.owndata and not basis.flags.writeable or basis.base is not None
+    assert basis.shape[1:] == (held_out_model.vertex_count, 3)
+    flat = basis.reshape(len(basis), -1)
+    np.testing.assert_allclose(flat @ flat.T, np.eye(len(basis)), atol=1e-4)
+
+
+def test_wrong_inputs_are_named(held_out_model):
+    with pytest.raises(HyojoError, match="vertices"):
+        held_out_model.generate(np.zeros((10, 3), np.float32), "a")
+    with pytest.raises(HyojoError, match="unknown expression 'laugh'"):
+        held_out_model.displacement("laugh")
+    with pytest.raises(HyojoError, match="frames"):
+        held_out_model.sequence(np.zeros((held_out_model.vertex_count, 3)), "a", frames=0)
