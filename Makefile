@@ -13,8 +13,8 @@ deps:
 	@bin/install-deps
 
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON) > $(BUILD).configure.log 2>&1 \
-	  || { cat $(BUILD).configure.log; exit 1; }
+	mkdir -p $(BUILD) && cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON) \
+	  > $(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
 	cmake --build $(BUILD) -j2
 
 # Every test; the output ends with pytest's summary line. A failure anywhere fails the run.
@@ -46,4 +46,4 @@ bench: build
 	$(PYTHON) bench/bench_model.py
 
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log addon/hyojo/_native*.so
+	rm -rf $(BUILD) addon/hyojo/_native*.so

@@ -113,6 +113,29 @@ void silence_openmesh() {
   (void)done;
 }
 
+// OpenMesh's OBJ parser silently skips a "v" line it cannot read (e.g. "v nan 0 0"), which would
+// shift every later vertex; counting the lines catches that.
+long count_obj_vertex_lines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  long count = 0;
+  int column = 0;       // characters seen on the current line
+  bool starts_v = false;  // the line so far is "v"
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0, n = in.gcount(); i < n; ++i) {
+      const char c = buffer[i];
+      if (c == '\n') {
+        column = 0;
+        continue;
+      }
+      if (column == 0) starts_v = c == 'v';
+      else if (column == 1 && starts_v && (c == ' ' || c == '\t')) ++count;
+      ++column;
+    }
+  }
+  return count;
+}
+
 }  // namespace
 
 void check_finite(const Eigen::Ref<const RowMatrixX3f>& vertices, const std::string& what) {
@@ -137,6 +160,12 @@ Mesh read_mesh(const std::string& path) {
     throw Error(path + ": cannot be parsed as " + ext.substr(1) + " (damaged or not a mesh file)");
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");
+  if (ext == ".obj") {
+    const long lines = count_obj_vertex_lines(path);
+    if (lines != n)
+      throw Error(path + ": " + std::to_string(lines) + " vertex lines but only " + std::to_string(n) +
+                  " could be read: a coordinate is NaN, infinite or not a number");
+  }
 
   Mesh mesh;
   mesh.vertices = Eigen::Map<const RowMatrixX3f>(importer.points.data(), n, 3);
