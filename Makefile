@@ -43,7 +43,7 @@ demo: build
 	@echo "demo: model $(DEMO_DIR)/model.hyojo; expressions of the generic face in $(DEMO_DIR)/template_*.obj"
 
 bench: build
-	$(PYTHON) bench/bench_model.py
+	$(PYTHON) bench/bench_model.py --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so

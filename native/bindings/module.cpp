@@ -7,6 +7,7 @@ namespace py = pybind11;
 
 void bind_mesh(py::module_& m);
 void bind_model(py::module_& m);
+void bind_pca(py::module_& m);
 
 PYBIND11_MODULE(_native, m) {
   m.doc() = "Hyojo native core (C++17: Eigen, libsvm, OpenMesh)";
@@ -15,4 +16,5 @@ PYBIND11_MODULE(_native, m) {
   m.attr("abi_tag") = PYBIND11_TOSTRING(PY_MAJOR_VERSION) "." PYBIND11_TOSTRING(PY_MINOR_VERSION);
   bind_mesh(m);
   bind_model(m);
+  bind_pca(m);
 }
