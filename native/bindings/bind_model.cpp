@@ -127,9 +127,12 @@ void bind_model(py::module_& m) {
             return as_vertices(self.displacement_at(e, q, p)); },
            py::arg("expression"), py::arg("strength"), py::arg("progress"))
       .def("generate", [](const Model& self, const CArray<float>& face, const std::string& e, double q) {
-            Eigen::VectorXf out = flat_face(self, face);
-            out += self.target_displacement(e, q);
-            return as_vertices(std::move(out)); }, py::arg("face"), py::arg("expression"), py::arg("strength") = 1.0)
+            if (face.size() != 3 * static_cast<py::ssize_t>(self.vertex_count)) flat_face(self, face);  // throws
+            py::array_t<float> result({static_cast<py::ssize_t>(self.vertex_count), py::ssize_t(3)});
+            Eigen::Map<Eigen::VectorXf> out(result.mutable_data(), 3 * static_cast<Eigen::Index>(self.vertex_count));
+            out = view_flat(face);
+            self.add_target_displacement(e, q, out);
+            return result; }, py::arg("face"), py::arg("expression"), py::arg("strength") = 1.0)
       .def("sequence", [](const Model& self, const CArray<float>& face, const std::string& e, double q, int frames,
                           const std::string& easing, double a) {
             const Eigen::VectorXf neutral = flat_face(self, face);

@@ -1,6 +1,7 @@
 // Building the model (paper eqs. 1-2) and generating expressions from it (eq. 3).
 #include "hyojo/model.hpp"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -8,6 +9,27 @@
 #include "hyojo/expressions.hpp"
 
 namespace hyojo {
+namespace {
+
+// out += mean + sum_k c_k basis_k in one pass over `out`, blocked so a block stays in L1 across
+// the K rows (K is 3-30). A BLAS gemv plus a mean pass would read and write the output several
+// times and pay gemv's threading overhead. Compiled for AVX2+FMA too, picked at run time.
+__attribute__((target_clones("arch=haswell", "default"))) void add_mean_and_combination(
+    const float* __restrict mean, const float* __restrict basis, const float* __restrict c, Eigen::Index k_count,
+    float* __restrict out, Eigen::Index dims) {
+  constexpr Eigen::Index kBlock = 2048;
+  for (Eigen::Index begin = 0; begin < dims; begin += kBlock) {
+    const Eigen::Index end = std::min(dims, begin + kBlock);
+    for (Eigen::Index j = begin; j < end; ++j) out[j] += mean[j];
+    for (Eigen::Index k = 0; k < k_count; ++k) {
+      const float* row = basis + k * dims;
+      const float ck = c[k];
+      for (Eigen::Index j = begin; j < end; ++j) out[j] += ck * row[j];
+    }
+  }
+}
+
+}  // namespace
 
 int Model::expression_id(const std::string& name) const {
   if (name == "neutral") return -1;
@@ -27,6 +49,18 @@ Eigen::VectorXf Model::displacement_at(const std::string& expression, double q, 
   Eigen::VectorXf d = pca.reconstruct(coefficients);
   if (p != 1.0) d += static_cast<float>(p - 1.0) * pca.mean;
   return d;
+}
+
+void Model::add_target_displacement(const std::string& expression, double q, Eigen::Ref<Eigen::VectorXf> out) const {
+  if (out.size() != pca.mean.size())
+    throw Error("the output has " + std::to_string(out.size() / 3) + " vertices, the model has " +
+                std::to_string(vertex_count));
+  const int e = expression_id(expression);
+  if (e < 0) return;
+  const TransferVector& tv = transfer[e];
+  const Eigen::VectorXf coefficients = (tv.centroid + tv.offset(q)).cast<float>();
+  add_mean_and_combination(pca.mean.data(), pca.basis.data(), coefficients.data(), coefficients.size(),
+                           out.data(), out.size());
 }
 
 Eigen::VectorXf Model::target_displacement(const std::string& expression, double q) const {

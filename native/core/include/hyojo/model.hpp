@@ -44,6 +44,8 @@ struct Model {
 
   // D(expr, q) = S-bar + U (f-bar + offset(q)): the displacement from neutral (3V).
   Eigen::VectorXf target_displacement(const std::string& expression, double q) const;
+  // out += D(expr, q), without temporaries: the hot path of generation and live sliders.
+  void add_target_displacement(const std::string& expression, double q, Eigen::Ref<Eigen::VectorXf> out) const;
   // The displacement at progress p in [0, 1] of the way from neutral to D(expr, q):
   // p (S-bar + U f-bar) + U offset(p q). Linear methods give p * D; RBF follows its curved path.
   Eigen::VectorXf displacement_at(const std::string& expression, double q, double p) const;
