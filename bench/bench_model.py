@@ -137,8 +137,10 @@ How to read it:
   Gram product (a single BLAS `ssyrk` call through Eigen's BLAS backend, OpenBLAS here) plus lifting
   the K kept eigenvectors back to vertex space, so it is within a small factor of the bare Gram
   product and far faster than a full SVD of the same matrix.
-* **Generation.** One expression is S-bar + U f for K components, written straight into the output
-  array; the memory copy of that output is the floor.
+* **Generation.** One expression is X + S-bar + U f for K components, computed in one blocked pass
+  written straight into the output array. It has to read the K basis rows and the mean besides
+  the face, i.e. K + 2 times the bytes that a copy of the output reads, so a ratio of about K + 2
+  to a memory copy is the floor; the rest is the Python call (a few microseconds).
 """
 
 
