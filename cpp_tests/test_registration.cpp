@@ -1,0 +1,235 @@
+// Registration core: landmark readers, the landmark frame, the thin-plate spline and non-rigid ICP.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "hyojo/error.hpp"
+#include "hyojo/registration/registration.hpp"
+
+using namespace hyojo;
+using namespace hyojo::registration;
+
+namespace {
+
+Landmarks face_landmarks() {
+  Landmarks lm;
+  lm.names = {"pupil_right", "pupil_left", "glabella", "subnasale", "lm30", "lm48", "lm54", "lm08"};
+  lm.points.resize(8, 3);
+  lm.points << -3.2f, 3.0f, 9.0f, 3.2f, 3.0f, 9.0f, 0.0f, 4.0f, 11.0f, 0.0f, -1.5f, 11.5f, 0.0f, 0.5f, 13.0f,
+      -2.5f, -4.0f, 10.0f, 2.5f, -4.0f, 10.0f, 0.0f, -8.0f, 9.0f;
+  lm.units = "cm";
+  return lm;
+}
+
+Eigen::Matrix3d rotation(double ax, double ay, double az) {
+  return (Eigen::AngleAxisd(az, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// A UV sphere (quads + triangle caps) of radius 1 centred at the origin.
+Mesh sphere(int rings, int segments, const Eigen::Vector3d& radii = Eigen::Vector3d::Ones()) {
+  Mesh m;
+  std::vector<Eigen::Vector3f> v;
+  v.emplace_back(0.f, static_cast<float>(radii.y()), 0.f);
+  for (int r = 1; r < rings; ++r) {
+    const double th = M_PI * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double ph = 2 * M_PI * s / segments;
+      v.emplace_back(static_cast<float>(radii.x() * std::sin(th) * std::cos(ph)),
+                     static_cast<float>(radii.y() * std::cos(th)),
+                     static_cast<float>(radii.z() * std::sin(th) * std::sin(ph)));
+    }
+  }
+  v.emplace_back(0.f, static_cast<float>(-radii.y()), 0.f);
+  m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) m.vertices.row(i) = v[i].transpose();
+  auto id = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
+  auto add = [&](std::initializer_list<int> f) {
+    for (int i : f) m.face_indices.push_back(i);
+    m.face_offsets.push_back(static_cast<int>(m.face_indices.size()));
+  };
+  const int last = static_cast<int>(v.size()) - 1;
+  for (int s = 0; s < segments; ++s) add({0, id(1, s + 1), id(1, s)});
+  for (int r = 1; r + 1 < rings; ++r)
+    for (int s = 0; s < segments; ++s) add({id(r, s), id(r, s + 1), id(r + 1, s + 1), id(r + 1, s)});
+  for (int s = 0; s < segments; ++s) add({last, id(rings - 1, s), id(rings - 1, s + 1)});
+  return m;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = std::string(HYOJO_TEST_TMPDIR) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST(Landmarks, ReadsJsonPpAndCsv) {
+  const auto json = write_temp("lm_test.landmarks.json",
+                               "{\"units\": \"mm\",\n \"points\": {\n  \"pupil_right\": [-32, 30, 90],\n"
+                               "  \"pupil_left\": [32.0, 30, 9e1], \"glabella\": [0, 40, 110]}}");
+  const Landmarks a = read_landmarks(json);
+  ASSERT_EQ(a.size(), 3);
+  EXPECT_EQ(a.units, "mm");
+  EXPECT_TRUE(a.units_declared);
+  EXPECT_FLOAT_EQ(a.points(a.find("pupil_left"), 2), 90.f);
+
+  const auto pp = write_temp("lm_test.pp",
+                             "<!DOCTYPE PickedPoints>\n<PickedPoints>\n <point x=\"-3.2\" y=\"3\" z=\"9\" "
+                             "active=\"1\" name=\"pupil_right\"/>\n <point name=\"pupil_left\" x=\"3.2\" y=\"3\" "
+                             "z=\"9\"/>\n <point x=\"1\" y=\"1\" z=\"1\" active=\"0\" name=\"off\"/>\n</PickedPoints>\n");
+  const Landmarks b = read_landmarks(pp);
+  ASSERT_EQ(b.size(), 2);
+  EXPECT_EQ(b.units, "cm");
+  EXPECT_FALSE(b.units_declared);
+
+  const auto csv = write_temp("lm_test.csv", "name,x,y,z\npupil_right,-31,30,90\npupil_left,31,30,90\n");
+  const Landmarks c = read_landmarks(csv);
+  EXPECT_EQ(c.units, "mm");
+  EXPECT_EQ(c.names[1], "pupil_left");
+}
+
+TEST(Landmarks, BadFilesNameTheProblem) {
+  const auto nan = write_temp("lm_nan.csv", "pupil_right,nan,0,0\npupil_left,3,0,0\n");
+  try {
+    read_landmarks(nan);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pupil_right"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_landmarks(write_temp("lm_dup.csv", "a,0,0,0\na,1,1,1\n")), Error);
+  EXPECT_THROW(read_landmarks(write_temp("lm_bad.json", "{\"points\": {\"a\": [1, 2]}}")), Error);
+  EXPECT_THROW(read_landmarks(std::string(HYOJO_TEST_TMPDIR) + "/no_such.json"), Error);
+  // No units and no pupils: the units cannot be detected.
+  EXPECT_THROW(read_landmarks(write_temp("lm_nopupil.csv", "a,0,0,0\n")), Error);
+}
+
+TEST(Normalization, RecoversKnownRotations) {
+  const Landmarks base = face_landmarks();
+  const Similarity N0 = normalization_transform(base, "base");
+  // The frame: pupils on x (left at +x), glabella at 0, subnasale straight below.
+  const Eigen::Vector3d g = N0.apply(base.point("glabella", "")), sn = N0.apply(base.point("subnasale", ""));
+  const Eigen::Vector3d pr = N0.apply(base.point("pupil_right", "")), pl = N0.apply(base.point("pupil_left", ""));
+  EXPECT_LT(g.norm(), 1e-6);
+  EXPECT_NEAR(pr.y(), pl.y(), 1e-6);
+  EXPECT_NEAR(pr.z(), pl.z(), 1e-6);
+  EXPECT_GT(pl.x(), pr.x());
+  EXPECT_NEAR(sn.x(), 0, 1e-6);
+  EXPECT_NEAR(sn.z(), 0, 1e-6);
+  EXPECT_LT(sn.y(), 0);
+  for (const auto& angles : {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(-1.2, 0.7, 2.5), Eigen::Vector3d(3.0, 0, 0)}) {
+    const Eigen::Matrix3d R = rotation(angles.x(), angles.y(), angles.z());
+    const Eigen::Vector3d t(4.0, -7.0, 2.5);
+    Landmarks moved = base;
+    for (int i = 0; i < moved.size(); ++i)
+      moved.points.row(i) = (R * base.points.row(i).transpose().cast<double>() + t).transpose().cast<float>();
+    const Similarity N = normalization_transform(moved, "moved");
+    // N after the known motion equals N0: R_N R = R_N0.
+    EXPECT_LT((N.R * R - N0.R).norm(), 1e-5);
+    for (int i = 0; i < base.size(); ++i) {
+      const Eigen::Vector3d a = N.apply(Eigen::Vector3d(moved.points.row(i).transpose().cast<double>()));
+      const Eigen::Vector3d b = N0.apply(Eigen::Vector3d(base.points.row(i).transpose().cast<double>()));
+      EXPECT_LT((a - b).norm(), 1e-5);
+    }
+    const Similarity back = N.then(N.inverse());
+    EXPECT_LT((back.matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
+  }
+  const Similarity scaled = normalization_transform(base, "base", 1.0);
+  EXPECT_NEAR((scaled.apply(base.point("pupil_left", "")) - scaled.apply(base.point("pupil_right", ""))).norm(), 1.0, 1e-9);
+}
+
+TEST(Normalization, BadLandmarksThrow) {
+  Landmarks lm = face_landmarks();
+  lm.points.row(lm.find("pupil_left")) = lm.points.row(lm.find("pupil_right"));
+  EXPECT_THROW(normalization_transform(lm, "coincident"), Error);
+  Landmarks missing = face_landmarks();
+  missing.names[missing.find("subnasale")] = "other";
+  try {
+    normalization_transform(missing, "scan.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("subnasale"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("scan.json"), std::string::npos);
+  }
+  Landmarks nan = face_landmarks();
+  nan.points(nan.find("glabella"), 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(normalization_transform(nan, "nan"), Error);
+  EXPECT_THROW(validate_landmarks(nan, "nan"), Error);
+}
+
+TEST(ThinPlateSpline, PutsLandmarksOnTargets) {
+  const Landmarks lm = face_landmarks();
+  const RowMatrixXd src = lm.points.cast<double>();
+  RowMatrixXd dst = src;
+  for (Eigen::Index i = 0; i < dst.rows(); ++i)
+    dst.row(i) += Eigen::RowVector3d(0.3 * std::sin(i), 0.2 * std::cos(2.0 * i), 0.1 * i);
+  const ThinPlateSpline tps = fit_tps(src, dst, 0.0, "tps");
+  EXPECT_LT((tps.apply(src) - dst).cwiseAbs().maxCoeff(), 1e-8);
+  // An affine map is reproduced exactly everywhere.
+  const Eigen::Matrix3d A = rotation(0.1, 0.2, 0.3) * 1.1;
+  const RowMatrixXd affine = (src * A.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  const ThinPlateSpline a = fit_tps(src, affine, 0.0, "affine");
+  const RowMatrixXd probe = RowMatrixXd::Random(20, 3) * 5;
+  const RowMatrixXd expect = (probe * A.transpose()).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  EXPECT_LT((a.apply(probe) - expect).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_THROW(fit_tps(src.topRows(3), dst.topRows(3), 0.0, "few"), Error);
+  RowMatrixXd flat = src;
+  flat.col(2).setZero();
+  EXPECT_THROW(fit_tps(flat, dst, 0.0, "flat"), Error);
+}
+
+TEST(NonrigidIcp, SphereToEllipsoidConverges) {
+  const Mesh tmpl = sphere(24, 48);
+  const Eigen::Vector3d radii(1.3, 0.8, 1.1);
+  const Mesh target = sphere(60, 120, radii);
+  // Anchors at the six poles keep the correspondence from sliding.
+  std::vector<NicpAnchor> anchors;
+  const Eigen::Vector3d dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const auto& d : dirs) {
+    Eigen::Index best = 0;
+    (tmpl.vertices.cast<double>().rowwise() - d.transpose()).rowwise().squaredNorm().minCoeff(&best);
+    const Eigen::Vector3d src = tmpl.vertices.row(best).transpose().cast<double>();
+    anchors.push_back({static_cast<int>(best), src, src.cwiseProduct(radii)});
+  }
+  NicpOptions o;
+  o.max_distance_mm = {5, 3, 2, 1, 1, 1};  // units below are "cm"-like: mm_per_unit = 10
+  o.max_normal_angle_deg = 80;
+  o.reject_boundary = false;
+  const NicpResult r = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, target.vertices.cast<double>(), target,
+                                    anchors, o, 10.0);
+  // Distance of each vertex to the ellipsoid (through the implicit function, to first order).
+  double worst = 0, mean = 0;
+  for (Eigen::Index i = 0; i < r.vertices.rows(); ++i) {
+    const Eigen::Vector3d p = r.vertices.row(i).transpose();
+    const double f = p.cwiseQuotient(radii).norm();
+    const double d = std::abs(f - 1.0) / p.cwiseQuotient(radii.cwiseProduct(radii)).norm() * f;
+    worst = std::max(worst, d);
+    mean += d;
+  }
+  mean /= r.vertices.rows();
+  EXPECT_LT(mean, 0.005);
+  EXPECT_LT(worst, 0.03);
+  EXPECT_GT(std::count(r.matched.begin(), r.matched.end(), 1), 0.95 * r.vertices.rows());
+}
+
+TEST(RegisterScan, BadInputNamesTheFault) {
+  const Mesh tmpl = sphere(8, 16);
+  Landmarks lm = face_landmarks();
+  Landmarks missing = lm;
+  missing.names[missing.find("pupil_left")] = "x";
+  try {
+    register_scan(tmpl, lm, tmpl, missing);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pupil_left"), std::string::npos) << e.what();
+  }
+  Mesh nan = tmpl;
+  nan.vertices(3, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(register_scan(tmpl, lm, nan, lm), Error);
+  Landmarks coincident = lm;
+  coincident.points.row(coincident.find("pupil_right")) = coincident.points.row(coincident.find("pupil_left"));
+  EXPECT_THROW(register_scan(tmpl, lm, tmpl, coincident), Error);
+}

@@ -1,0 +1,87 @@
+// Template-to-scan registration (issue 3): landmark frame, thin-plate spline coarse warp, then
+// optimal-step non-rigid ICP (Amberg et al. 2007) with per-vertex affine transforms.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hyojo/mesh.hpp"
+#include "hyojo/registration/landmarks.hpp"
+#include "hyojo/registration/transform.hpp"
+#include "hyojo/types.hpp"
+
+namespace hyojo::registration {
+
+// Lengths are in millimetres whatever the files' units; the core converts.
+struct NicpOptions {
+  // One stage per stiffness value; the last value of the shorter schedules repeats.
+  std::vector<double> stiffness{50, 20, 10, 5, 2, 1};          // alpha
+  std::vector<double> landmark_weight{10, 5, 3, 2, 1, 1};      // beta
+  std::vector<double> max_distance_mm{10, 6, 4, 3, 3, 3};      // matches farther away are dropped
+  int iterations_per_stage = 4;
+  double convergence_mm = 0.01;      // a stage ends when no vertex moves more than this
+  double translation_weight = 1.0;   // gamma (per cm) of the translation column in the stiffness
+  double max_normal_angle_deg = 60;  // matches with less compatible normals are dropped
+  bool reject_boundary = true;       // drop matches on the scan's border (holes, edges)
+  // Pull each vertex only along the scan normal at its closest point (point-to-plane through
+  // projected targets, so the x, y, z columns still share one matrix); false: point-to-point.
+  bool point_to_plane = true;
+  // Each stage factorises its normal equations once (SimplicialLDLT) and keeps its first matched
+  // set; direct_solver refactorises at every iteration with the current matches (slower).
+  bool direct_solver = false;
+};
+
+struct RegistrationOptions {
+  NicpOptions nicp;
+  bool coarse_tps = true;
+  double tps_regularization_mm = 0.5;
+  double scale_to_ipd = 0;                  // > 0: the normalised frame scales the pupils this far apart
+  std::string template_units, scan_units;   // "cm" / "mm"; empty: the landmarks' (declared or detected)
+  std::vector<std::string> ignore_landmarks;  // names left out of the warp and the landmark term
+  int data_vertex_count = -1;               // only template vertices below this get a data term (-1: all)
+};
+
+struct RegistrationReport {
+  double mean_distance_mm = 0, p95_distance_mm = 0;    // over matched template vertices
+  double landmark_mean_mm = 0, landmark_max_mm = 0;    // registered template vs scan landmarks
+  double unmatched_fraction = 0;                       // of all template vertices
+  int matched_count = 0, landmark_count = 0, iterations = 0;
+  double seconds = 0;
+  std::string template_units, scan_units;
+};
+
+struct RegistrationResult {
+  RowMatrixX3f vertices_normalized;  // template topology, scan's normalised frame (scan units)
+  RowMatrixX3f vertices_scan;        // the same in the scan file's frame
+  RowMatrixX3f colors;               // sampled from the scan (0 rows when it has none)
+  std::vector<std::uint8_t> matched; // 1 where the last data term used the vertex
+  Similarity scan_to_normalized, template_to_normalized;
+  RegistrationReport report;
+};
+
+// Throws hyojo::Error (naming the template/scan or landmark at fault) on bad input.
+RegistrationResult register_scan(const Mesh& template_mesh, const Landmarks& template_landmarks,
+                                 const Mesh& scan, const Landmarks& scan_landmarks,
+                                 const RegistrationOptions& options = {}, const ProgressFn& progress = {});
+
+// The non-rigid ICP step alone, in one frame and unit (lengths of `options` taken in
+// `mm_per_unit`). Anchors: template vertex, the point it carries (source frame) and its target.
+struct NicpAnchor {
+  int vertex;
+  Eigen::Vector3d source, target;
+};
+struct NicpResult {
+  RowMatrixXd vertices;        // deformed template
+  RowMatrixXd closest;         // last closest scan point per vertex
+  std::vector<int> triangle;   // scan triangle of that point (-1: a vertex of a point cloud)
+  Eigen::MatrixX3d barycentric;
+  std::vector<std::uint8_t> matched;
+  RowMatrixXd anchors;         // where the anchors ended, one row each
+  int iterations = 0;
+};
+NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& template_vertices, const Mesh& template_topology,
+                        const Eigen::Ref<const RowMatrixXd>& scan_vertices, const Mesh& scan_topology,
+                        const std::vector<NicpAnchor>& anchors, const NicpOptions& options, double mm_per_unit,
+                        int data_vertex_count = -1, const ProgressFn& progress = {});
+
+}  // namespace hyojo::registration
