@@ -12,10 +12,10 @@ bl_info = {
 
 
 def register():
-    # The Blender UI arrives with the add-on issue; the bpy-free core (hyojo.core) and the
-    # command line (bin/hyojo) work without it.
-    pass
+    from . import registration
+    registration.register()
 
 
 def unregister():
-    pass
+    from . import registration
+    registration.unregister()

@@ -130,6 +130,9 @@ def make_parser():
     i = sub.add_parser("info", help="print what a model holds, as JSON")
     i.add_argument("--model", required=True)
     i.set_defaults(run=cmd_info)
+
+    from . import cli_morae
+    cli_morae.add_parser(sub).set_defaults(run=cli_morae.run)
     return p
 
 

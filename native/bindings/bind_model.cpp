@@ -186,6 +186,10 @@ void bind_model(py::module_& m) {
       .def_property_readonly("face_offsets", [](const Model& self) { return vector_to_numpy(self.face_offsets); })
       .def_property_readonly("face_indices", [](const Model& self) { return vector_to_numpy(self.face_indices); })
       .def_readonly("landmark_names", &Model::landmark_names)
+      .def_property_readonly("template_vertices", [](py::object self) {
+            const Model& m = self.cast<const Model&>();
+            return py::array_t<float>({static_cast<py::ssize_t>(m.template_vertices.rows()), py::ssize_t(3)},
+                                      m.template_vertices.data(), self); })
       .def_property_readonly("landmark_positions", [](const Model& self) {
             const py::ssize_t n = self.landmark_positions.rows();
             return to_numpy(RowMatrixX3f(self.landmark_positions), {n, 3}); });

@@ -149,6 +149,18 @@ def _files_from_folder(root):
     return order, files, template, landmarks if os.path.exists(landmarks) else None, None
 
 
+def scan_database_folder(root):
+    """What a database folder holds, without reading meshes: (subjects, {(subject, expression): path})."""
+    root = os.fspath(root)
+    if not os.path.isdir(root):
+        raise HyojoError("%s: database folder not found" % root)
+    if os.path.exists(os.path.join(root, "manifest.json")):
+        order, files = _files_from_manifest(root)[:2]
+    else:
+        order, files = _files_from_folder(root)[:2]
+    return order, files
+
+
 def load_database(root, progress=None, jobs=2):
     """Read every mesh of a database folder. Raises HyojoError naming the file or subject at fault."""
     root = os.fspath(root)

@@ -51,6 +51,11 @@ class Model:
         return self._m.basis
 
     @property
+    def template_vertices(self):
+        """The database's mean neutral face (V, 3): the template new faces are registered with."""
+        return self._m.template_vertices
+
+    @property
     def faces(self):
         return self._m.face_offsets, self._m.face_indices
 

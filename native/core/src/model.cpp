@@ -177,6 +177,8 @@ Model build_model(const TrainingSet& data, const BuildOptions& options) {
   for (int e : data.expression_of) ++model.samples_per_expression[e];
   model.method = options.transfer.method;
 
+  model.template_vertices = Eigen::Map<const RowMatrixX3f>(
+      RowMatrixXf(data.neutral_vertices.colwise().mean()).data(), model.vertex_count, 3);
   report(options.progress, 0.05, "PCA");
   model.pca = fit_pca(displacements, options.pca);
   const Eigen::MatrixXd features = model.pca.project(displacements);

@@ -129,6 +129,7 @@ void save_model(const std::string& path, const Model& m) {
   put_vector(w, "classifier/params",
              std::vector<double>{m.classifier.C, m.classifier.gamma, m.classifier.cv_accuracy,
                                  double(m.classifier.classes)});
+  put_matrix(w, "template/vertices", RowMatrixXf(m.template_vertices));
   put_vector(w, "template/face_offsets", m.face_offsets);
   put_vector(w, "template/face_indices", m.face_indices);
   put_names(w, "template/landmark_names", m.landmark_names);
@@ -181,6 +182,9 @@ Model load_model_bytes(const std::string& bytes, const std::string& what) {
   m.classifier.gamma = cp[1];
   m.classifier.cv_accuracy = cp[2];
   m.classifier.classes = static_cast<int>(cp[3]);
+  const RowMatrixXf template_vertices = get_matrix<float>(r, "template/vertices");
+  check(template_vertices.rows() == m.vertex_count && template_vertices.cols() == 3, what, "template/vertices");
+  m.template_vertices = template_vertices;
   m.face_offsets = get_vector<int>(r, "template/face_offsets");
   m.face_indices = get_vector<int>(r, "template/face_indices");
   m.landmark_names = get_names(r, "template/landmark_names");

@@ -35,7 +35,9 @@ struct Model {
   Pca pca;                               // over displacements: mean = S-bar, basis = U
   std::vector<TransferVector> transfer;  // one per expression
   ExpressionClassifier classifier;
-  // Optional template data (topology and landmarks), carried so outputs can be written as meshes.
+  // Template data, carried so outputs can be written as meshes and new faces registered: the
+  // database's mean neutral face (V x 3, the model's frame), its polygons and landmarks.
+  RowMatrixX3f template_vertices;
   std::vector<int> face_offsets{0}, face_indices;
   std::vector<std::string> landmark_names;
   RowMatrixX3f landmark_positions;

@@ -1,0 +1,55 @@
+"""What every operator shares: turning errors into reports with a details dialog, and progress."""
+import traceback
+
+import bpy
+
+from ..core.errors import HyojoError
+
+
+def report_failure(operator, error):
+    """Report an error in the status bar; keep the traceback for the details dialog."""
+    wm = bpy.context.window_manager
+    if isinstance(error, HyojoError):
+        message = str(error)
+        wm.hyojo_last_error = message
+    else:
+        message = "%s: %s (Hyojo > Error details shows the traceback)" % (type(error).__name__, error)
+        wm.hyojo_last_error = traceback.format_exc()
+    operator.report({"ERROR"}, message)
+    return {"CANCELLED"}
+
+
+class Progress:
+    """Blender's progress bar and status text for long work, as a (fraction, text) callback."""
+
+    def __init__(self, context, label):
+        self.wm = context.window_manager
+        self.workspace = getattr(context, "workspace", None)
+        self.label = label
+        self.wm.progress_begin(0, 1000)
+
+    def __call__(self, fraction, text):
+        self.wm.progress_update(int(1000 * max(0.0, min(1.0, fraction))))
+        if self.workspace is not None:
+            self.workspace.status_text_set("%s: %d%% %s" % (self.label, round(100 * fraction), text))
+
+    def end(self):
+        self.wm.progress_end()
+        if self.workspace is not None:
+            self.workspace.status_text_set(None)
+
+
+class HYOJO_OT_show_error_details(bpy.types.Operator):
+    """Show the details of Hyojo's last error"""
+    bl_idname = "hyojo.show_error_details"
+    bl_label = "Error Details"
+
+    def execute(self, context):
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_props_dialog(self, width=700)
+
+    def draw(self, context):
+        for line in (context.window_manager.hyojo_last_error or "No error.").splitlines()[-30:]:
+            self.layout.label(text=line)

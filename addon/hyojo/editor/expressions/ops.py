@@ -1,0 +1,126 @@
+"""Expression operators: shape keys on the target face, landmarks to register other meshes."""
+import bpy
+import numpy as np
+
+from ... import api
+from ...blender import shape_keys
+from ...core.face_fit import FRAME_LANDMARKS, similarity_fit
+from ..common import Progress, report_failure
+from .property_group import strengths
+
+# The landmarks offered for placement on a character mesh: the paper's four frame points plus
+# eye corners, nose tip, mouth corners, lip midpoints and chin (Multi-PIE numbering).
+PLACED_LANDMARKS = FRAME_LANDMARKS + ("lm36", "lm39", "lm42", "lm45", "lm30", "lm48", "lm54", "lm51", "lm57", "lm08")
+
+
+def _mesh_poll(context):
+    obj = context.active_object
+    return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
+
+
+class HYOJO_OT_add_expression_keys(bpy.types.Operator):
+    """Generate one shape key per expression on the active mesh (its Basis is the neutral face)"""
+    bl_idname = "hyojo.add_expression_keys"
+    bl_label = "Generate Expression Keys"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh_poll(context)
+
+    def execute(self, context):
+        obj = context.active_object
+        progress = Progress(context, "Hyojo: fitting the face")
+        try:
+            model = api.load_model(context.scene.hyojo.model_path)
+            names = api.add_expression_shape_keys(obj, model, naming=obj.hyojo.naming, strengths=strengths(obj),
+                                                  progress=progress)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        finally:
+            progress.end()
+        self.report({"INFO"}, "Shape keys: " + ", ".join(names))
+        return {"FINISHED"}
+
+
+class HYOJO_OT_remove_expression_keys(bpy.types.Operator):
+    """Remove the shape keys Hyojo made (the object's other keys stay)"""
+    bl_idname = "hyojo.remove_expression_keys"
+    bl_label = "Remove Hyojo Keys"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh_poll(context)
+
+    def execute(self, context):
+        count = shape_keys.remove_keys(context.active_object)
+        self.report({"INFO"}, "Removed %d keys" % count)
+        return {"FINISHED"}
+
+
+class HYOJO_OT_add_landmarks(bpy.types.Operator):
+    """Add landmark empties to the active mesh, roughly placed, for the artist to move onto the face"""
+    bl_idname = "hyojo.add_landmarks"
+    bl_label = "Add Landmarks"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return _mesh_poll(context)
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            model = api.load_model(context.scene.hyojo.model_path)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        template = model.landmarks
+        names = [n for n in PLACED_LANDMARKS if n in template]
+        # Rough placement: the template's bounding box onto the mesh's (artists then refine).
+        source = model.template_vertices
+        target = np.empty(3 * len(obj.data.vertices), np.float32)
+        obj.data.vertices.foreach_get("co", target)
+        target = target.reshape(-1, 3)
+        lo, hi = source.min(axis=0), source.max(axis=0)
+        tlo, thi = target.min(axis=0), target.max(axis=0)
+        s, r, t = similarity_fit(np.array([lo, hi, [lo[0], hi[1], lo[2]]]), np.array([tlo, thi, [tlo[0], thi[1], tlo[2]]]))
+        existing = set(api.landmarks_from_empties(obj))
+        for name in names:
+            if name in existing:
+                continue
+            empty = bpy.data.objects.new("hyojo_lm:" + name, None)
+            empty.empty_display_type = "SPHERE"
+            empty.empty_display_size = 0.01 * float(np.linalg.norm(thi - tlo))
+            empty.parent = obj
+            empty.location = s * r @ np.array(template[name]) + t
+            (obj.users_collection[0] if obj.users_collection else context.scene.collection).objects.link(empty)
+        return {"FINISHED"}
+
+
+class HYOJO_OT_snap_landmark(bpy.types.Operator):
+    """Move a landmark empty onto the selected vertex of its mesh"""
+    bl_idname = "hyojo.snap_landmark"
+    bl_label = "Place on Selected Vertex"
+    bl_options = {"REGISTER", "UNDO"}
+    landmark: bpy.props.StringProperty(name="Landmark")
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != "MESH":
+            self.report({"ERROR"}, "Select the face mesh with one vertex selected")
+            return {"CANCELLED"}
+        if obj.mode == "EDIT":
+            obj.update_from_editmode()
+        selected = np.empty(len(obj.data.vertices), bool)
+        obj.data.vertices.foreach_get("select", selected)
+        index = np.flatnonzero(selected)
+        if len(index) != 1:
+            self.report({"ERROR"}, "Select exactly one vertex (%d are selected)" % len(index))
+            return {"CANCELLED"}
+        empty = next((c for c in obj.children if c.name.split(".")[0] == "hyojo_lm:" + self.landmark), None)
+        if empty is None:
+            self.report({"ERROR"}, "No landmark %r on %s; add landmarks first" % (self.landmark, obj.name))
+            return {"CANCELLED"}
+        empty.matrix_world.translation = obj.matrix_world @ obj.data.vertices[int(index[0])].co
+        return {"FINISHED"}

@@ -1,0 +1,37 @@
+"""Per-object expression settings: naming preset and one live strength slider per expression."""
+import bpy
+
+from ...core.expressions import LEARNT_EXPRESSIONS
+
+
+def _update_strength(expression):
+    def update(self, context):
+        from ... import api
+        obj = self.id_data
+        try:
+            model = api.load_model(context.scene.hyojo.model_path)
+            api.update_expression_key(obj, model, expression, getattr(self, "strength_" + expression), self.naming)
+        except Exception as error:  # noqa: BLE001 - a slider must never raise into the UI
+            print("Hyojo: strength update failed: %s" % error)
+    return update
+
+
+def _strength(expression):
+    return bpy.props.FloatProperty(name=expression, default=1.0, soft_min=0.0, soft_max=3.0, min=-2.0, max=6.0,
+                                   description="Strength q of the transfer vector (0 = the database mean)",
+                                   update=_update_strength(expression))
+
+
+_NAMING = bpy.props.EnumProperty(name="Names", default="hyojo", items=[
+    ("hyojo", "Hyojo", "a, i, u, e, o, smile_closed, smile_open"),
+    ("vrm", "VRM", "aa, ih, ou, ee, oh, relaxed, happy (VRM add-on)"),
+    ("mmd", "MMD", "あ, い, う, え, お, にやり, ワ (mmd_tools)")])
+
+
+class HyojoObjectSettings(bpy.types.PropertyGroup):
+    # One slider per expression, generated so the list follows LEARNT_EXPRESSIONS.
+    __annotations__ = {"naming": _NAMING, **{"strength_" + e: _strength(e) for e in LEARNT_EXPRESSIONS}}
+
+
+def strengths(obj):
+    return {e: getattr(obj.hyojo, "strength_" + e) for e in LEARNT_EXPRESSIONS}

@@ -1,0 +1,111 @@
+"""Model operators: build from the database, load, save a copy, scan the database folder."""
+import os
+
+import bpy
+from bpy_extras.io_utils import ExportHelper, ImportHelper
+
+from ... import api
+from ...core.database import scan_database_folder
+from ...core.errors import HyojoError
+from ...core.expressions import ALL_EXPRESSIONS
+from ..common import Progress, report_failure
+from .property_group import fill_summary, settings
+
+
+class HYOJO_OT_scan_database(bpy.types.Operator):
+    """List the subjects and expressions of the database folder"""
+    bl_idname = "hyojo.scan_database"
+    bl_label = "Scan Database"
+
+    def execute(self, context):
+        s = settings(context)
+        try:
+            subjects, files = scan_database_folder(api.bpy_path(s.database_dir))
+        except Exception as error:  # noqa: BLE001 - reported to the user
+            return report_failure(self, error)
+        s.database_rows.clear()
+        for subject in subjects:
+            row = s.database_rows.add()
+            row.name = subject
+            row.present = "".join("1" if (subject, e) in files else "0" for e in ALL_EXPRESSIONS)
+        self.report({"INFO"}, "%d subjects, %d meshes" % (len(subjects), len(files)))
+        return {"FINISHED"}
+
+
+class HYOJO_OT_build_model(bpy.types.Operator):
+    """Build the expression model from the database and save it to the model file"""
+    bl_idname = "hyojo.build_model"
+    bl_label = "Build Model"
+
+    def execute(self, context):
+        s = settings(context)
+        if not s.database_dir:
+            self.report({"ERROR"}, "Choose a database folder first")
+            return {"CANCELLED"}
+        path = api.bpy_path(s.model_path)
+        if not path or path.startswith("//"):
+            self.report({"ERROR"}, "Save the .blend first or give an absolute model file path")
+            return {"CANCELLED"}
+        progress = Progress(context, "Hyojo: building model")
+        try:
+            model = api.build_model(s.database_dir, progress=progress, method=s.method, components=s.components,
+                                    variance=s.variance, C=s.svm_c, gamma=s.svm_gamma, delta=s.delta)
+            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+            model.save(path)
+            model = api.load_model(path)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        finally:
+            progress.end()
+        fill_summary(s, model)
+        self.report({"INFO"}, "Model saved to %s" % path)
+        return {"FINISHED"}
+
+
+class HYOJO_OT_load_model(bpy.types.Operator, ImportHelper):
+    """Load a .hyojo model"""
+    bl_idname = "hyojo.load_model"
+    bl_label = "Load Model"
+    filename_ext = ".hyojo"
+    filter_glob: bpy.props.StringProperty(default="*.hyojo", options={"HIDDEN"})
+
+    def execute(self, context):
+        s = settings(context)
+        try:
+            model = api.load_model(self.filepath)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        s.model_path = self.filepath
+        fill_summary(s, model)
+        return {"FINISHED"}
+
+
+class HYOJO_OT_save_model_as(bpy.types.Operator, ExportHelper):
+    """Save a copy of the current model"""
+    bl_idname = "hyojo.save_model_as"
+    bl_label = "Save Model As"
+    filename_ext = ".hyojo"
+    filter_glob: bpy.props.StringProperty(default="*.hyojo", options={"HIDDEN"})
+
+    def execute(self, context):
+        s = settings(context)
+        try:
+            api.load_model(s.model_path).save(self.filepath)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        s.model_path = self.filepath
+        return {"FINISHED"}
+
+
+@bpy.app.handlers.persistent
+def reload_model_on_open(_dummy=None):
+    """Reload the scene's model when a .blend opens, so sliders and keys work at once."""
+    for scene in bpy.data.scenes:
+        s = scene.hyojo
+        s.model_loaded = False
+        path = api.bpy_path(s.model_path)
+        if path and os.path.exists(path):
+            try:
+                fill_summary(s, api.load_model(path))
+            except HyojoError as error:
+                print("Hyojo: cannot reload %s: %s" % (path, error))

@@ -1,0 +1,67 @@
+"""Sidebar sections Database and Model."""
+import bpy
+
+from ...core.expressions import ALL_EXPRESSIONS
+from .property_group import settings
+
+SHORT = {"neutral": "N", "a": "a", "i": "i", "u": "u", "e": "e", "o": "o", "smile_closed": "S", "smile_open": "O"}
+
+
+class HYOJO_PT_database(bpy.types.Panel):
+    bl_label = "Database"
+    bl_idname = "HYOJO_PT_database"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Hyojo"
+
+    def draw(self, context):
+        s = settings(context)
+        layout = self.layout
+        layout.prop(s, "database_dir")
+        layout.operator("hyojo.scan_database", icon="VIEWZOOM")
+        if s.database_rows:
+            grid = layout.grid_flow(row_major=True, columns=len(ALL_EXPRESSIONS) + 1, align=True)
+            grid.label(text="")
+            for e in ALL_EXPRESSIONS:
+                grid.label(text=SHORT[e])
+            for row in s.database_rows[:40]:
+                grid.label(text=row.name)
+                for flag in row.present:
+                    grid.label(text="", icon="CHECKMARK" if flag == "1" else "X")
+            if len(s.database_rows) > 40:
+                layout.label(text="... %d subjects in all" % len(s.database_rows))
+
+
+class HYOJO_PT_model(bpy.types.Panel):
+    bl_label = "Model"
+    bl_idname = "HYOJO_PT_model"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Hyojo"
+
+    def draw(self, context):
+        s = settings(context)
+        layout = self.layout
+        layout.prop(s, "model_path")
+        layout.prop(s, "method")
+        row = layout.row(align=True)
+        row.prop(s, "components")
+        row.prop(s, "variance")
+        layout.prop(s, "show_advanced")
+        if s.show_advanced:
+            col = layout.column(align=True)
+            col.prop(s, "svm_c")
+            col.prop(s, "svm_gamma")
+            col.prop(s, "delta")
+        row = layout.row(align=True)
+        row.operator("hyojo.build_model", icon="MODIFIER")
+        row.operator("hyojo.load_model", icon="FILE_FOLDER")
+        row.operator("hyojo.save_model_as", icon="FILE_TICK", text="")
+        if s.model_loaded:
+            box = layout.box()
+            box.label(text="%d subjects, %s" % (s.model_subjects, s.model_method))
+            box.label(text="K = %d components (%.1f%% variance)" % (s.model_components, 100 * s.model_explained))
+            box.label(text="Cross-validated accuracy %.1f%%" % (100 * s.model_accuracy))
+        else:
+            layout.label(text="No model loaded", icon="INFO")
+        layout.operator("hyojo.show_error_details", icon="ERROR")

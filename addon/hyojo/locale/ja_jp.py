@@ -1,0 +1,28 @@
+"""Japanese UI strings."""
+
+JA_JP = {
+    "Database": "データベース",
+    "Scan Database": "データベースを読み込む",
+    "Model": "モデル",
+    "Model File": "モデルファイル",
+    "Method": "手法",
+    "Components": "主成分数",
+    "Variance": "寄与率",
+    "Advanced": "詳細設定",
+    "Build Model": "モデルを作成",
+    "Load Model": "モデルを開く",
+    "Save Model As": "モデルを別名で保存",
+    "No model loaded": "モデルが読み込まれていません",
+    "Expressions": "表情",
+    "Names": "名前",
+    "Generate Expression Keys": "表情シェイプキーを生成",
+    "Remove Hyojo Keys": "Hyojoのキーを削除",
+    "Add Landmarks": "特徴点を追加",
+    "Place on Selected Vertex": "選択頂点に配置",
+    "Place Landmark": "特徴点を配置",
+    "Select the neutral face mesh": "無表情の顔メッシュを選択してください",
+    "Error Details": "エラーの詳細",
+    "The native module cannot be loaded": "ネイティブモジュールを読み込めません",
+    "smile_closed": "閉口笑顔",
+    "smile_open": "開口笑顔",
+}

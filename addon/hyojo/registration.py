@@ -1,0 +1,65 @@
+"""Registers the add-on's classes in one ordered list (unregistered in reverse), its scene and
+object settings, the load handler and the translations. Without a usable native module only the
+error panel is registered, so the add-on still enables and says what is wrong."""
+import bpy
+
+from . import native
+
+_registered = []
+_handlers = []
+
+
+def _classes():
+    from .editor.common import HYOJO_OT_show_error_details
+    from .editor.expressions.ops import (HYOJO_OT_add_expression_keys, HYOJO_OT_add_landmarks,
+                                         HYOJO_OT_remove_expression_keys, HYOJO_OT_snap_landmark)
+    from .editor.expressions.panel import HYOJO_OT_snap_landmark_menu, HYOJO_PT_expressions
+    from .editor.expressions.property_group import HyojoObjectSettings
+    from .editor.model.ops import (HYOJO_OT_build_model, HYOJO_OT_load_model, HYOJO_OT_save_model_as,
+                                   HYOJO_OT_scan_database)
+    from .editor.model.panel import HYOJO_PT_database, HYOJO_PT_model
+    from .editor.model.property_group import HyojoDatabaseRow, HyojoSceneSettings
+    return [HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
+            HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
+            HYOJO_OT_save_model_as, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
+            HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmark_menu,
+            HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions]
+
+
+def register():
+    from .locale import translations
+    bpy.app.translations.register(__package__, translations())
+    try:
+        native.load()
+    except native.NativeModuleError as error:
+        from .editor.native_error import HYOJO_PT_native_error
+        HYOJO_PT_native_error.message = str(error)
+        bpy.utils.register_class(HYOJO_PT_native_error)
+        _registered.append(HYOJO_PT_native_error)
+        return
+    for cls in _classes():
+        bpy.utils.register_class(cls)
+        _registered.append(cls)
+    from .editor.expressions.property_group import HyojoObjectSettings
+    from .editor.model.ops import reload_model_on_open
+    from .editor.model.property_group import HyojoSceneSettings
+    bpy.types.Scene.hyojo = bpy.props.PointerProperty(type=HyojoSceneSettings)
+    bpy.types.Object.hyojo = bpy.props.PointerProperty(type=HyojoObjectSettings)
+    bpy.types.WindowManager.hyojo_last_error = bpy.props.StringProperty()
+    bpy.app.handlers.load_post.append(reload_model_on_open)
+    _handlers.append(reload_model_on_open)
+
+
+def unregister():
+    for handler in _handlers:
+        if handler in bpy.app.handlers.load_post:
+            bpy.app.handlers.load_post.remove(handler)
+    _handlers.clear()
+    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Object, "hyojo"),
+                        (bpy.types.WindowManager, "hyojo_last_error")):
+        if hasattr(owner, name):
+            delattr(owner, name)
+    for cls in reversed(_registered):
+        bpy.utils.unregister_class(cls)
+    _registered.clear()
+    bpy.app.translations.unregister(__package__)
