@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench clean
+.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo bench clean
 
 all: build
 
@@ -16,6 +16,16 @@ build: deps
 	mkdir -p $(BUILD) && cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON) \
 	  > $(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
 	cmake --build $(BUILD) -j2
+
+# The add-on as an installable zip (Preferences > Add-ons > Install), native module inside.
+addon: build
+	bin/package-addon
+
+# Install and enable that zip in this machine's Blender (user add-ons), for development.
+install-addon: addon
+	$(BLENDER) -b --factory-startup --python-exit-code 1 --python-expr "import bpy, glob; \
+	  bpy.ops.preferences.addon_install(filepath=sorted(glob.glob('build/hyojo-*.zip'))[-1], overwrite=True); \
+	  bpy.ops.preferences.addon_enable(module='hyojo'); bpy.ops.wm.save_userpref()"
 
 # Every test; the output ends with pytest's summary line. A failure anywhere fails the run.
 test: build

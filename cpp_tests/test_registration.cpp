@@ -233,3 +233,33 @@ TEST(RegisterScan, BadInputNamesTheFault) {
   coincident.points.row(coincident.find("pupil_right")) = coincident.points.row(coincident.find("pupil_left"));
   EXPECT_THROW(register_scan(tmpl, lm, tmpl, coincident), Error);
 }
+
+TEST(RegisterScan, InitialVerticesReplaceTheTemplate) {
+  Mesh tmpl = sphere(16, 32);
+  tmpl.vertices *= 11.f;  // about face-sized, in cm, so the landmarks lie near the surface
+  const Landmarks lm = face_landmarks();
+  RegistrationOptions o;
+  o.nicp.stiffness = {50, 10};
+  o.nicp.iterations_per_stage = 2;
+  o.nicp.max_normal_angle_deg = 80;
+  const RegistrationResult a = register_scan(tmpl, lm, tmpl, lm, o);
+  // The template itself, given in the scan's normalised frame, is the default start.
+  RegistrationOptions same = o;
+  same.initial_vertices = a.template_to_normalized.apply_rows(tmpl.vertices.cast<double>()).cast<float>();
+  const RegistrationResult b = register_scan(tmpl, lm, tmpl, lm, same);
+  EXPECT_LT((a.vertices_scan - b.vertices_scan).cwiseAbs().maxCoeff(), 1e-3f);
+  // Starting from a previous result keeps the fit.
+  RegistrationOptions from = o;
+  from.initial_vertices = a.vertices_normalized;
+  const RegistrationResult c = register_scan(tmpl, lm, tmpl, lm, from);
+  EXPECT_LT(c.report.mean_distance_mm, a.report.mean_distance_mm + 0.05);
+  EXPECT_LT((a.vertices_scan - c.vertices_scan).rowwise().norm().maxCoeff(), 0.1f);
+  RegistrationOptions bad = o;
+  bad.initial_vertices = a.vertices_normalized.topRows(5);
+  try {
+    register_scan(tmpl, lm, tmpl, lm, bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_vertices"), std::string::npos) << e.what();
+  }
+}

@@ -91,7 +91,7 @@ void bind_registration(py::module_& m) {
          std::vector<double> landmark_weight, std::vector<double> max_distance_mm, int iterations_per_stage,
          double max_normal_angle_deg, double translation_weight, bool coarse_tps, double tps_regularization_mm,
          double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool point_to_plane,
-         const py::object& progress) {
+         const py::object& initial_vertices, const py::object& progress) {
         Mesh tmesh = mesh_from(tv, tfo, tfi, "template");
         Mesh smesh = mesh_from(sv, sfo, sfi, "scan");
         if (!scol.is_none()) smesh.colors = view_rows(scol.cast<CArray<float>>(), 3, "scan: colors");
@@ -113,6 +113,8 @@ void bind_registration(py::module_& m) {
         o.data_vertex_count = data_vertex_count;
         o.nicp.direct_solver = direct_solver;
         o.nicp.point_to_plane = point_to_plane;
+        if (!initial_vertices.is_none())
+          o.initial_vertices = view_rows(initial_vertices.cast<CArray<float>>(), 3, "initial_vertices");
         ProgressFn fn;
         if (!progress.is_none()) {
           py::function f = progress.cast<py::function>();
@@ -165,10 +167,11 @@ void bind_registration(py::module_& m) {
       py::arg("tps_regularization_mm") = RegistrationOptions{}.tps_regularization_mm, py::arg("scale_to_ipd") = 0.0,
       py::arg("ignore_landmarks") = std::vector<std::string>{}, py::arg("data_vertex_count") = -1,
       py::arg("direct_solver") = NicpOptions{}.direct_solver,
-      py::arg("point_to_plane") = NicpOptions{}.point_to_plane,
+      py::arg("point_to_plane") = NicpOptions{}.point_to_plane, py::arg("initial_vertices") = py::none(),
       py::arg("progress") = py::none(),
       "Register the template to a scan (landmark frame, thin-plate spline, non-rigid ICP). Returns dict "
       "vertices (scan frame), vertices_normalized, colors (or None), matched (bool), scan_to_normalized, "
-      "template_to_normalized, report (distances in mm). Empty schedules keep the defaults; units '' = "
+      "template_to_normalized, report (distances in mm). initial_vertices (N,3): start shape in the scan's "
+      "normalised frame and units (e.g. vertices_normalized of the subject's registered neutral). Empty schedules keep the defaults; units '' = "
       "from the landmarks (detected).");
 }

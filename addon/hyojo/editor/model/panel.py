@@ -4,6 +4,7 @@ import bpy
 from ...core.expressions import ALL_EXPRESSIONS
 from .property_group import settings
 
+MAX_ROWS = 8  # subjects listed in the sidebar; the rest are counted
 SHORT = {"neutral": "N", "a": "a", "i": "i", "u": "u", "e": "e", "o": "o", "smile_closed": "S", "smile_open": "O"}
 
 
@@ -20,15 +21,18 @@ class HYOJO_PT_database(bpy.types.Panel):
         layout.prop(s, "database_dir")
         layout.operator("hyojo.scan_database", icon="VIEWZOOM")
         if s.database_rows:
-            grid = layout.grid_flow(row_major=True, columns=len(ALL_EXPRESSIONS) + 1, align=True)
-            grid.label(text="")
+            split = layout.split(factor=0.3)
+            split.label(text="")
+            header = split.row(align=True)
             for e in ALL_EXPRESSIONS:
-                grid.label(text=SHORT[e])
-            for row in s.database_rows[:40]:
-                grid.label(text=row.name)
+                header.label(text=SHORT[e])
+            for row in s.database_rows[:MAX_ROWS]:
+                split = layout.split(factor=0.3)
+                split.label(text=row.name)
+                icons = split.row(align=True)
                 for flag in row.present:
-                    grid.label(text="", icon="CHECKMARK" if flag == "1" else "X")
-            if len(s.database_rows) > 40:
+                    icons.label(text="", icon="CHECKMARK" if flag == "1" else "X")
+            if len(s.database_rows) > MAX_ROWS:
                 layout.label(text="... %d subjects in all" % len(s.database_rows))
 
 

@@ -426,7 +426,15 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
 
   const Similarity Tt = res.template_to_normalized.then(to_internal);
   const Similarity Ts = res.scan_to_normalized.then(to_internal);
-  const RowMatrixXd TV = Tt.apply_rows(tmesh.vertices.cast<double>());
+  const RowMatrixXd TV0 = Tt.apply_rows(tmesh.vertices.cast<double>());
+  const bool has_initial = opt.initial_vertices.rows() != 0;
+  if (has_initial) {
+    if (opt.initial_vertices.rows() != tmesh.vertex_count())
+      throw Error("initial_vertices: " + std::to_string(opt.initial_vertices.rows()) + " rows but the template has " +
+                  std::to_string(tmesh.vertex_count()) + " vertices");
+    check_finite(opt.initial_vertices, "initial_vertices");
+  }
+  const RowMatrixXd TV = has_initial ? RowMatrixXd(opt.initial_vertices.cast<double>() * c) : TV0;
   const RowMatrixXd SV = Ts.apply_rows(smesh.vertices.cast<double>());
 
   // Landmarks named in both files.
@@ -440,9 +448,16 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   if (ti.size() < 4)
     throw Error("scan landmarks: only " + std::to_string(ti.size()) + " landmarks are shared with the template (need 4)");
   RowMatrixXd tl(ti.size(), 3), sl(ti.size(), 3);
+  std::vector<int> anchor_vertex(ti.size());
   for (size_t k = 0; k < ti.size(); ++k) {
     tl.row(k) = Tt.apply(Eigen::Vector3d(tlm.points.row(ti[k]).transpose().cast<double>())).transpose();
     sl.row(k) = Ts.apply(Eigen::Vector3d(slm.points.row(si[k]).transpose().cast<double>())).transpose();
+    // Each landmark rides on the affine transform of its nearest template vertex.
+    Eigen::Index best = 0;
+    (TV0.rowwise() - tl.row(k)).rowwise().squaredNorm().minCoeff(&best);
+    anchor_vertex[k] = static_cast<int>(best);
+    // On a start shape the landmark keeps its offset from that vertex.
+    if (has_initial) tl.row(k) += TV.row(best) - TV0.row(best);
   }
   report(progress, 0.02, "coarse warp");
   RowMatrixXd warped = TV, warped_lm = tl;
@@ -463,13 +478,9 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     warped = tps.apply(TV);
     warped_lm = tps.apply(tl);
   }
-  // Each landmark rides on the affine transform of its nearest template vertex.
   std::vector<NicpAnchor> anchors;
-  for (size_t k = 0; k < ti.size(); ++k) {
-    Eigen::Index best = 0;
-    (TV.rowwise() - tl.row(k)).rowwise().squaredNorm().minCoeff(&best);
-    anchors.push_back({static_cast<int>(best), warped_lm.row(k).transpose(), sl.row(k).transpose()});
-  }
+  for (size_t k = 0; k < ti.size(); ++k)
+    anchors.push_back({anchor_vertex[k], warped_lm.row(k).transpose(), sl.row(k).transpose()});
   const ProgressFn sub = progress ? ProgressFn([&](double f, const std::string& w) { progress(0.05 + 0.9 * f, w); })
                                   : ProgressFn();
   const NicpResult nr = nonrigid_icp(warped, tmesh, SV, smesh, anchors, opt.nicp, 10.0, opt.data_vertex_count, sub);

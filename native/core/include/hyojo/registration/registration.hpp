@@ -39,6 +39,12 @@ struct RegistrationOptions {
   std::string template_units, scan_units;   // "cm" / "mm"; empty: the landmarks' (declared or detected)
   std::vector<std::string> ignore_landmarks;  // names left out of the warp and the landmark term
   int data_vertex_count = -1;               // only template vertices below this get a data term (-1: all)
+  // Optional start shape (template topology, one row per template vertex) in the scan's normalised
+  // frame and the scan's units, e.g. `vertices_normalized` of the same subject's registered neutral.
+  // It replaces the landmark-aligned template as the shape that is warped and deformed (the
+  // stiffness then keeps the result close to it); each template landmark follows its nearest
+  // template vertex. Empty: start from the template.
+  RowMatrixX3f initial_vertices;
 };
 
 struct RegistrationReport {
