@@ -54,6 +54,7 @@ demo: build
 
 bench: build
 	$(PYTHON) bench/bench_model.py --write-docs
+	$(BLENDER) -b --factory-startup --python-exit-code 1 --python bench/bench_blender.py -- --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so

@@ -43,14 +43,25 @@ def build_model(db_dir, progress=None, **options):
 
 
 def landmarks_from_empties(obj):
-    """Landmarks placed as empties parented to `obj` (named 'hyojo_lm:NAME'), in obj's coordinates."""
+    """Landmarks placed as empties parented to `obj`, in obj's coordinates. An empty's landmark is
+    its 'hyojo_landmark' property, else its name 'hyojo_lm:NAME' (Blender may add '.001')."""
     points = {}
     inverse = obj.matrix_world.inverted()
     for child in obj.children:
-        if child.type == "EMPTY" and child.name.startswith("hyojo_lm:"):
-            name = child.name.split(":", 1)[1].split(".")[0]
+        name = landmark_name(child)
+        if name:
             points[name] = list(inverse @ child.matrix_world.translation)
     return points
+
+
+def landmark_name(empty):
+    if empty.type != "EMPTY":
+        return None
+    if "hyojo_landmark" in empty:
+        return str(empty["hyojo_landmark"])
+    if empty.name.startswith("hyojo_lm:"):
+        return empty.name.split(":", 1)[1].split(".")[0]
+    return None
 
 
 def register_face(obj, model, landmarks=None, progress=None):

@@ -17,11 +17,12 @@ def _classes():
     from .editor.expressions.property_group import HyojoObjectSettings
     from .editor.model.ops import (HYOJO_OT_build_model, HYOJO_OT_load_model, HYOJO_OT_save_model_as,
                                    HYOJO_OT_scan_database)
+    from .editor.model.import_ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks
     from .editor.model.panel import HYOJO_PT_database, HYOJO_PT_model
     from .editor.model.property_group import HyojoDatabaseRow, HyojoSceneSettings
     return [HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
             HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
-            HYOJO_OT_save_model_as, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
+            HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
             HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmark_menu,
             HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions]
 

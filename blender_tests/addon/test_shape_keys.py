@@ -155,3 +155,34 @@ def test_face_anywhere_and_remeshed(scene, mesh_db, mesh_db_dir, model_path):
     print("remeshed copy, mm (mean, p99):", json.dumps(errors))
     for mean, p99 in errors.values():
         assert mean < 0.3 and p99 < 1.0, errors
+
+
+def test_import_database_and_save_moved_landmarks(scene, mesh_db_dir, tmp_path):
+    import shutil
+    db = tmp_path / "db"
+    shutil.copytree(mesh_db_dir, db)
+    scene.hyojo.database_dir = str(db)
+    assert bpy.ops.hyojo.import_database(subject="s002") == {"FINISHED"}
+    obj = bpy.data.objects["s002_a"]
+    assert len(obj.data.vertices) == 13294 and obj.users_collection[0].name == "s002"
+    empties = {c["hyojo_landmark"]: c for c in obj.children if "hyojo_landmark" in c}
+    assert {"pupil_left", "glabella", "lm30"} <= set(empties)
+    empties["lm30"].location.z += 0.5
+    bpy.context.view_layer.objects.active = obj
+    bpy.context.view_layer.update()
+    assert bpy.ops.hyojo.save_landmarks() == {"FINISHED"}
+    saved, units = read_landmarks_json(str(db / "s002" / "a.landmarks.json"))
+    original, _ = read_landmarks_json(os.path.join(mesh_db_dir, "s002", "a.landmarks.json"))
+    assert units == "cm"
+    assert abs(saved["lm30"][2] - original["lm30"][2] - 0.5) < 1e-4
+    assert abs(saved["glabella"][0] - original["glabella"][0]) < 1e-4
+
+
+def test_model_reloads_when_the_blend_opens(scene, mesh_db, tmp_path, model_path):
+    bpy.ops.hyojo.load_model(filepath=model_path)
+    assert scene.hyojo.model_loaded and scene.hyojo.model_subjects == 11
+    path = str(tmp_path / "scene.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    assert bpy.context.scene.hyojo.model_loaded and bpy.context.scene.hyojo.model_subjects == 11

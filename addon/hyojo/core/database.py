@@ -79,6 +79,19 @@ def read_landmarks_json(path):
     return points, data.get("units")
 
 
+def write_landmarks_json(path, points, units=None):
+    """Write {"units": .., "points": {name: [x, y, z]}} atomically (the make_face_db.py format)."""
+    from .atomic import write_text_atomically
+    data = {"units": units or "cm", "points": {n: [round(float(c), 6) for c in p] for n, p in points.items()}}
+    write_text_atomically(path, json.dumps(data, indent=1) + "\n")
+
+
+def landmarks_file_for(mesh_path):
+    """FILE.landmarks.json beside FILE.obj|ply, or None."""
+    candidate = os.path.splitext(mesh_path)[0] + ".landmarks.json"
+    return candidate if os.path.exists(candidate) else None
+
+
 def _files_from_manifest(root):
     path = os.path.join(root, "manifest.json")
     try:

@@ -3,6 +3,8 @@
 JA_JP = {
     "Database": "データベース",
     "Scan Database": "データベースを読み込む",
+    "Import Meshes": "メッシュを読み込む",
+    "Save Landmarks": "特徴点を保存",
     "Model": "モデル",
     "Model File": "モデルファイル",
     "Method": "手法",

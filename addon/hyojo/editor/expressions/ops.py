@@ -90,6 +90,7 @@ class HYOJO_OT_add_landmarks(bpy.types.Operator):
             if name in existing:
                 continue
             empty = bpy.data.objects.new("hyojo_lm:" + name, None)
+            empty["hyojo_landmark"] = name
             empty.empty_display_type = "SPHERE"
             empty.empty_display_size = 0.01 * float(np.linalg.norm(thi - tlo))
             empty.parent = obj
@@ -118,7 +119,7 @@ class HYOJO_OT_snap_landmark(bpy.types.Operator):
         if len(index) != 1:
             self.report({"ERROR"}, "Select exactly one vertex (%d are selected)" % len(index))
             return {"CANCELLED"}
-        empty = next((c for c in obj.children if c.name.split(".")[0] == "hyojo_lm:" + self.landmark), None)
+        empty = next((c for c in obj.children if api.landmark_name(c) == self.landmark), None)
         if empty is None:
             self.report({"ERROR"}, "No landmark %r on %s; add landmarks first" % (self.landmark, obj.name))
             return {"CANCELLED"}

@@ -19,7 +19,10 @@ class HYOJO_PT_database(bpy.types.Panel):
         s = settings(context)
         layout = self.layout
         layout.prop(s, "database_dir")
-        layout.operator("hyojo.scan_database", icon="VIEWZOOM")
+        row = layout.row(align=True)
+        row.operator("hyojo.scan_database", icon="VIEWZOOM")
+        row.operator("hyojo.import_database", icon="IMPORT")
+        layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
         if s.database_rows:
             split = layout.split(factor=0.3)
             split.label(text="")

@@ -1,0 +1,92 @@
+"""Live strength slider vs Blender's raw foreach_set, on a ~30k-vertex face (run inside Blender).
+
+blender -b --factory-startup --python bench/bench_blender.py -- [--subjects 12]
+Prints time per slider update, the share of it spent in foreach_set, and the ratio to a bare
+foreach_set of the same array.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import bmesh
+import bpy
+import numpy as np
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(REPO, "addon"))
+import hyojo  # noqa: E402
+import hyojo.api as api  # noqa: E402
+from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
+from hyojo.core.database import load_database, read_landmarks_json  # noqa: E402
+from hyojo.core.model import build_model  # noqa: E402
+
+
+def best(function, repeats=30):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run(["/usr/bin/python3", os.path.join(REPO, "..", "shared", "tools", "make_face_db.py"),
+                        "--out", tmp, "--subjects", "12"], check=True, capture_output=True)
+        db = load_database(tmp)
+        landmarks, _ = read_landmarks_json(os.path.join(tmp, "s011", "neutral.landmarks.json"))
+    model_path = os.path.join(tempfile.mkdtemp(), "m.hyojo")
+    build_model(db.without(["s011"])).save(model_path)
+    hyojo.register()
+    bpy.context.scene.hyojo.model_path = model_path
+    model = api.load_model(model_path)
+
+    data = mesh_arrays.new_mesh("face", db.expression_mesh("s011", "neutral"), db.topology.face_offsets,
+                                db.topology.face_indices)
+    bm = bmesh.new()
+    bm.from_mesh(data)
+    bmesh.ops.subdivide_edges(bm, edges=[e for e in bm.edges if e.verts[0].index < 9409][: len(bm.edges) // 2], cuts=1)
+    bm.to_mesh(data)
+    bm.free()
+    obj = bpy.data.objects.new("face", data)
+    bpy.context.scene.collection.objects.link(obj)
+    t = time.perf_counter()
+    api.add_expression_shape_keys(obj, model, landmarks=landmarks)
+    register_seconds = time.perf_counter() - t
+    n = len(obj.data.vertices)
+
+    state = {"q": 1.0}
+
+    def slider():
+        state["q"] = 2.0 if state["q"] == 1.0 else 1.0
+        obj.hyojo.strength_a = state["q"]
+
+    block = obj.data.shape_keys.key_blocks["a"]
+    coords = shape_keys.basis_positions(obj).ravel().copy()
+    update = best(slider)
+    raw = best(lambda: block.data.foreach_set("co", coords))
+    lines = [
+        "| Hyojo in Blender %s | time | reference | time | ratio |" % bpy.app.version_string,
+        "|---|---:|---|---:|---:|",
+        "| live strength-slider update, %d-vertex registered face (%.0f%% of it outside foreach_set) | %.2f ms "
+        "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
+        % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
+        "",
+        "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s." % register_seconds,
+    ]
+    print("\n".join(lines))
+    if "--write-docs" in sys.argv:
+        path = os.path.join(REPO, "docs", "benchmarks.md")
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        begin, end = "<!-- blender bench -->", "<!-- /blender bench -->"
+        section = begin + "\n" + "\n".join(lines) + "\n" + end
+        text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+
+
+main()
