@@ -131,3 +131,95 @@ def update_expression_key(obj, model, expression, strength, naming="hyojo"):
         return False
     shape_keys.set_key_offset(obj, name, binding.displacement(model, expression, strength))
     return True
+
+
+# ---- speech -------------------------------------------------------------------------------------
+
+def _speech_names(obj, naming):
+    from .core.speech import CHANNELS
+    preset = naming or obj.hyojo.naming if hasattr(obj, "hyojo") else (naming or "hyojo")
+    names = key_names(preset)
+    ours = set(shape_keys.hyojo_key_names(obj))
+    missing = [names[c] for c in CHANNELS if names[c] not in ours]
+    if missing:
+        raise HyojoError("%s has no Hyojo expression keys %s; generate the expression keys first (naming %r)"
+                         % (obj.name, ", ".join(missing), preset))
+    return [names[c] for c in CHANNELS]
+
+
+def _scene_fps(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmoid", a=None, smile=0.0,
+                     naming=None, sound=None):
+    """Keys a Timeline (hyojo.core.timing) on obj's expression keys from `start_frame`."""
+    import bpy
+    from .blender import speech_keys
+    from .core.speech import mouth_track
+    names = _speech_names(obj, naming)
+    track = mouth_track(timeline, easing=easing or "sigmoid", a=a, smile=smile or None)
+    strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label)
+    if sound:
+        speech_keys.add_sound(bpy.context.scene, sound, start_frame)
+    return {"label": label, "start_frame": int(start_frame), "end_frame": int(start_frame + track.frames[-1]),
+            "morae": len(timeline.morae), "action": strip.action.name,
+            "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets]}
+
+
+def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None):
+    """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`."""
+    import bpy
+    from .core.morae import text_to_morae
+    from .core.speech import LEAD_SECONDS
+    from .core.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    timeline = plan_timing(text_to_morae(text), rate=rate or MORAE_PER_SECOND_DEFAULT,
+                           fps=_scene_fps(bpy.context.scene), start=LEAD_SECONDS)
+    return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound)
+
+
+def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):
+    """Speech timed by a VOICEVOX audio_query JSON (and its WAV as a sound strip)."""
+    import bpy
+    from .core.timing import read_voicevox_query, timing_from_voicevox
+    timeline = timing_from_voicevox(read_voicevox_query(query_path), fps=_scene_fps(bpy.context.scene),
+                                    name=query_path)
+    return animate_timeline(obj, timeline, start_frame, os.path.basename(query_path), easing, a, smile, naming, wav)
+
+
+def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None, units="auto"):
+    """Speech timed by a .lab phoneme label file (Julius seconds or HTS 100 ns units)."""
+    import bpy
+    from .core.timing import read_lab
+    timeline = read_lab(lab_path, fps=_scene_fps(bpy.context.scene), units=units)
+    return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav)
+
+
+def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
+    """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
+    A line that fails is reported with its line number and the rest go on."""
+    import bpy
+    from .core.morae import text_to_morae
+    from .core.script import GAP_SECONDS, read_script
+    from .core.speech import LEAD_SECONDS, TAIL_SECONDS
+    from .core.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    fps = _scene_fps(bpy.context.scene)
+    results, t = [], 0.0
+    for u in read_script(bpy_path(path)):
+        try:
+            morae = text_to_morae(u.text)
+            start = u.start if u.start is not None else t
+            rate = u.rate or MORAE_PER_SECOND_DEFAULT
+            spoken = sum(1 for m in morae if m.kind != "pause")
+            if u.end is not None and spoken:  # SRT: fit the line into its interval
+                room = u.end - start - LEAD_SECONDS - TAIL_SECONDS
+                rate = max(rate, len(morae) / room) if room > 0 else rate
+            timeline = plan_timing(morae, rate=rate, fps=fps, start=LEAD_SECONDS)
+            result = animate_timeline(obj, timeline, start_frame + int(round(start * fps)), u.text, easing, a,
+                                      u.smile, naming)
+            result["line"] = u.line
+            results.append(result)
+            t = start + timeline.duration + TAIL_SECONDS + GAP_SECONDS
+        except HyojoError as error:
+            results.append({"line": u.line, "text": u.text, "error": str(error)})
+    return results

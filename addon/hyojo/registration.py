@@ -20,11 +20,15 @@ def _classes():
     from .editor.model.import_ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks
     from .editor.model.panel import HYOJO_PT_database, HYOJO_PT_model
     from .editor.model.property_group import HyojoDatabaseRow, HyojoSceneSettings
+    from .editor.speech.ops import HYOJO_OT_animate_speech
+    from .editor.speech.panel import HYOJO_PT_animate
+    from .editor.speech.property_group import HyojoSpeechSettings
     return [HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
             HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
             HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
             HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmark_menu,
-            HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions]
+            HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions,
+            HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate]
 
 
 def register():
@@ -46,6 +50,8 @@ def register():
     from .editor.model.property_group import HyojoSceneSettings
     bpy.types.Scene.hyojo = bpy.props.PointerProperty(type=HyojoSceneSettings)
     bpy.types.Object.hyojo = bpy.props.PointerProperty(type=HyojoObjectSettings)
+    from .editor.speech.property_group import HyojoSpeechSettings
+    bpy.types.Scene.hyojo_speech = bpy.props.PointerProperty(type=HyojoSpeechSettings)
     bpy.types.WindowManager.hyojo_last_error = bpy.props.StringProperty()
     bpy.app.handlers.load_post.append(reload_model_on_open)
     _handlers.append(reload_model_on_open)
@@ -56,7 +62,7 @@ def unregister():
         if handler in bpy.app.handlers.load_post:
             bpy.app.handlers.load_post.remove(handler)
     _handlers.clear()
-    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Object, "hyojo"),
+    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Scene, "hyojo_speech"), (bpy.types.Object, "hyojo"),
                         (bpy.types.WindowManager, "hyojo_last_error")):
         if hasattr(owner, name):
             delattr(owner, name)

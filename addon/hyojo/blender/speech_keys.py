@@ -1,0 +1,80 @@
+"""Speech on the timeline: one Action per utterance on the Hyojo shape keys, placed as an NLA strip,
+and the voice as a sound strip. Replacing an utterance removes only Hyojo's own strips there."""
+import bpy
+import numpy as np
+
+UTTERANCE_TAG = "hyojo_utterance"
+TRACK_NAME = "Hyojo speech"
+
+
+def _hyojo_strips(key):
+    ad = key.animation_data
+    if ad is None:
+        return []
+    return [(track, strip) for track in ad.nla_tracks for strip in track.strips
+            if strip.action is not None and UTTERANCE_TAG in strip.action]
+
+
+def remove_utterances(key, first_frame, last_frame):
+    """Remove Hyojo's utterance strips (and their actions) that overlap [first_frame, last_frame]."""
+    removed = 0
+    for track, strip in _hyojo_strips(key):
+        if strip.frame_start <= last_frame and strip.frame_end >= first_frame:
+            action = strip.action
+            track.strips.remove(strip)
+            if action.users == 0:
+                bpy.data.actions.remove(action)
+            removed += 1
+    return removed
+
+
+def key_utterance(obj, frames, weights, key_names, start_frame, label):
+    """Keys `weights` (n, channels) at `frames` (from 0) on the keys `key_names` as a new Action,
+    placed as an NLA strip at `start_frame`. Returns the strip."""
+    key = obj.data.shape_keys
+    action = bpy.data.actions.new("Hyojo: %s" % label)
+    action[UTTERANCE_TAG] = label
+    if bpy.app.version < (4, 4, 0):
+        action.id_root = "KEY"
+    n = len(frames)
+    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+    for c, name in enumerate(key_names):
+        fcurve = action.fcurves.new('key_blocks["%s"].value' % name)
+        fcurve.keyframe_points.add(n)
+        co = np.empty(2 * n, np.float32)
+        co[0::2] = frames
+        co[1::2] = weights[:, c]
+        fcurve.keyframe_points.foreach_set("co", co)
+        fcurve.keyframe_points.foreach_set("interpolation", np.full(n, linear, np.int32))
+        fcurve.update()
+    ad = key.animation_data or key.animation_data_create()
+    remove_utterances(key, start_frame + frames[0], start_frame + frames[-1])
+    for name in key_names:  # outside utterances the mouth rests at neutral
+        key.key_blocks[name].value = 0.0
+    tracks = [t for t in ad.nla_tracks if t.name.startswith(TRACK_NAME)]
+    for track in tracks:
+        try:
+            strip = track.strips.new(action.name, int(start_frame), action)
+            break
+        except RuntimeError:  # overlaps a strip there (the artist's own): try the next track
+            continue
+    else:
+        track = ad.nla_tracks.new()
+        track.name = TRACK_NAME
+        strip = track.strips.new(action.name, int(start_frame), action)
+    strip.extrapolation = "NOTHING"
+    strip.blend_type = "REPLACE"
+    return strip
+
+
+def add_sound(scene, path, start_frame, name="Hyojo voice"):
+    """The voice as a sound strip starting at `start_frame` (replacing Hyojo's previous one there)."""
+    editor = scene.sequence_editor or scene.sequence_editor_create()
+    strips = editor.strips if bpy.app.version >= (5, 0, 0) else editor.sequences
+    for old in list(strips):
+        if old.get(UTTERANCE_TAG) and old.frame_start == start_frame:
+            strips.remove(old)
+    channel = 1 + max([s.channel for s in strips], default=0)
+    strip = strips.new_sound(name, bpy.path.abspath(path), channel, int(start_frame))
+    strip[UTTERANCE_TAG] = name
+    return strip
