@@ -152,14 +152,19 @@ def _scene_fps(scene):
 
 
 def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmoid", a=None, smile=0.0,
-                     naming=None, sound=None):
-    """Keys a Timeline (hyojo.core.timing) on obj's expression keys from `start_frame`."""
+                     naming=None, sound=None, bake=False):
+    """Keys a Timeline (hyojo.core.timing) on obj's expression keys from `start_frame`. With
+    bake=True, writes one exact shape per frame instead (see bake_shapes)."""
     import bpy
     from .blender import speech_keys
     from .core.speech import mouth_track
     names = _speech_names(obj, naming)
     track = mouth_track(timeline, easing=easing or "sigmoid", a=a, smile=smile or None)
-    strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label)
+    if bake:
+        model = load_model(bpy.context.scene.hyojo.model_path)
+        strip = speech_keys.key_baked(obj, track.frames, bake_shapes(obj, model, track), start_frame, label)
+    else:
+        strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label)
     if sound:
         speech_keys.add_sound(bpy.context.scene, sound, start_frame)
     return {"label": label, "start_frame": int(start_frame), "end_frame": int(start_frame + track.frames[-1]),
@@ -167,7 +172,28 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
             "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets]}
 
 
-def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None):
+def bake_shapes(obj, model, track):
+    """Per-frame offsets (n, N, 3) of a mouth track: at each frame the sum over expressions of the
+    displacement at that expression's weight along its own transfer path (curved for RBF), so a
+    ramp from neutral to one expression equals the model's generated sequence exactly."""
+    from .core.speech import CHANNELS
+    from .editor.expressions.property_group import strengths
+    binding = binding_of(obj)
+    if binding is None:
+        raise HyojoError("%s has no face binding; generate the expression keys first" % obj.name)
+    q = strengths(obj)
+    out = np.zeros((len(track.frames), len(obj.data.vertices), 3), np.float32)
+    for i, w in enumerate(track.weights):
+        d = np.zeros((model.vertex_count, 3), np.float32)
+        for c, expression in enumerate(CHANNELS):
+            if w[c] > 0:
+                d += model.displacement_at(expression, q[expression], w[c])
+        out[i] = binding.carry(d)
+    return out
+
+
+def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None,
+                 bake=False):
     """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`."""
     import bpy
     from .core.morae import text_to_morae
@@ -175,7 +201,7 @@ def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile
     from .core.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
     timeline = plan_timing(text_to_morae(text), rate=rate or MORAE_PER_SECOND_DEFAULT,
                            fps=_scene_fps(bpy.context.scene), start=LEAD_SECONDS)
-    return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound)
+    return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake)
 
 
 def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):

@@ -160,3 +160,24 @@ def test_script_lines_and_errors(face, tmp_path):
     results = api.animate_script(face, str(srt), start_frame=2000)
     assert [r["start_frame"] for r in results] == [2024, 2072]
     assert results[0]["end_frame"] <= 2000 + 1.6 * 24 + 1
+
+
+def test_baked_speech_matches_the_generated_sequence(face):
+    """Baked mode: per-frame shapes; a ramp from neutral into 'a' equals model.sequence exactly
+    (the RBF model's curved path, not a linear blend of the final shape)."""
+    import hyojo.api as api
+    from hyojo.blender import shape_keys
+    model = api.load_model(bpy.context.scene.hyojo.model_path)
+    assert model.method == "rbf"
+    result = api.animate_text(face, "あ", start_frame=3000, bake=True)
+    first_vowel = next(f for f, kind in result["targets"] if kind == "vowel") - 3000
+    basis = shape_keys.basis_positions(face)
+    expected = model.sequence(basis, "a", face.hyojo.strength_a, frames=first_vowel)
+    for i in range(first_vowel + 1):
+        block = face.data.shape_keys.key_blocks["hyojo_bake:あ:%04d" % i]
+        co = np.empty(3 * len(block.data), np.float32)
+        block.data.foreach_get("co", co)
+        np.testing.assert_allclose(co.reshape(-1, 3), expected[i], atol=2e-5)
+    # The curve is not the straight line to the final shape half way.
+    half = model.displacement_at("a", 1.0, 0.5)
+    assert np.abs(half - 0.5 * model.displacement("a", 1.0)).max() > 1e-4

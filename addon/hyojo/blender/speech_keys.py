@@ -67,6 +67,39 @@ def key_utterance(obj, frames, weights, key_names, start_frame, label):
     return strip
 
 
+def key_baked(obj, frames, shapes, start_frame, label):
+    """Baked speech: one shape key per frame (offsets `shapes` (n, N, 3) from the Basis), each at
+    value 1 on its own frame only, in one Action placed as an NLA strip. Exact per-frame shapes,
+    e.g. for the curved RBF transfer path, at the cost of a key per frame."""
+    from . import shape_keys
+    key = obj.data.shape_keys
+    basis = shape_keys.basis_positions(obj)
+    remove_utterances(key, start_frame + frames[0], start_frame + frames[-1])
+    prefix = "hyojo_bake:%s:" % label
+    for block in [b for b in key.key_blocks if b.name.startswith(prefix)]:
+        obj.shape_key_remove(block)
+    action = bpy.data.actions.new("Hyojo bake: %s" % label)
+    action[UTTERANCE_TAG] = label
+    if bpy.app.version < (4, 4, 0):
+        action.id_root = "KEY"
+    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+    for frame, shape in zip(frames, shapes):
+        block = obj.shape_key_add(name="%s%04d" % (prefix, frame), from_mix=False)
+        block.data.foreach_set("co", (basis + shape).ravel())
+        block.value = 0.0
+        fcurve = action.fcurves.new('key_blocks["%s"].value' % block.name)
+        fcurve.keyframe_points.add(3)
+        fcurve.keyframe_points.foreach_set("co", np.array([frame - 1, 0, frame, 1, frame + 1, 0], np.float32))
+        fcurve.keyframe_points.foreach_set("interpolation", np.full(3, linear, np.int32))
+        fcurve.update()
+    ad = key.animation_data or key.animation_data_create()
+    track = next((t for t in ad.nla_tracks if t.name == TRACK_NAME + " (baked)"), None) or ad.nla_tracks.new()
+    track.name = TRACK_NAME + " (baked)"
+    strip = track.strips.new(action.name, int(start_frame), action)
+    strip.extrapolation = "NOTHING"
+    return strip
+
+
 def add_sound(scene, path, start_frame, name="Hyojo voice"):
     """The voice as a sound strip starting at `start_frame` (replacing Hyojo's previous one there)."""
     editor = scene.sequence_editor or scene.sequence_editor_create()

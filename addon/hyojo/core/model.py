@@ -101,6 +101,11 @@ class Model:
         """D(expr, q) = S-bar + U (f-bar + q delta w): (V, 3) displacement from neutral."""
         return native_call(self._m.target_displacement, self._expression(expression), float(strength))
 
+    def displacement_at(self, expression, strength, progress):
+        """The displacement at progress p in [0, 1] of the way to D(expr, q); for RBF models it follows
+        the curved transfer path, so it is not p * D."""
+        return native_call(self._m.displacement_at, self._expression(expression), float(strength), float(progress))
+
     def generate(self, face, expression, strength=1.0):
         return native_call(self._m.generate, self._face(face), self._expression(expression), float(strength))
 
