@@ -68,12 +68,22 @@ def main():
     coords = shape_keys.basis_positions(obj).ravel().copy()
     update = best(slider)
     raw = best(lambda: block.data.foreach_set("co", coords))
+    # Keying 1,000 morae: 100 utterances of 10 morae each, planned timing, one Action per utterance.
+    bpy.context.scene.render.fps = 24
+    t = time.perf_counter()
+    for k in range(100):
+        api.animate_text(obj, "あいうえおかきくけこ", start_frame=1 + 60 * k)
+    keying = time.perf_counter() - t
+
     lines = [
         "| Hyojo in Blender %s | time | reference | time | ratio |" % bpy.app.version_string,
         "|---|---:|---|---:|---:|",
         "| live strength-slider update, %d-vertex registered face (%.0f%% of it outside foreach_set) | %.2f ms "
         "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
+        "",
+        "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"
+        % (keying, keying / 10),
         "",
         "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s." % register_seconds,
     ]
