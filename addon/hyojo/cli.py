@@ -89,6 +89,54 @@ def cmd_info(args):
     _write_json(Model.load(args.model).info())
 
 
+def cmd_sample_db(args):
+    from .core.sample_faces import write_sample_database
+    write_sample_database(args.out, args.subjects, args.seed, progress=ProgressLine("sample-db"),
+                          extra_faces=args.new_faces)
+    sys.stderr.write("sample-db: wrote %d subjects x 8 expressions to %s%s\n"
+                     % (args.subjects, args.out, " (+%d new faces in new_faces/)" % args.new_faces
+                        if args.new_faces else ""))
+
+
+def cmd_animate(args):
+    import shutil
+    import subprocess
+    import tempfile
+    sources = [x for x in (args.text, args.script, args.voicevox, args.lab) if x]
+    if len(sources) != 1:
+        raise HyojoError("give exactly one of --text, --script, --voicevox, --lab")
+    if not (args.out or args.render or args.contact_sheet):
+        raise HyojoError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
+    for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
+        if path and not os.path.exists(path):
+            raise HyojoError("%s: file not found" % path)
+    blender = shutil.which(os.environ.get("BLENDER", "blender"))
+    if not blender:
+        raise HyojoError("Blender is not installed (Debian package blender), or set BLENDER to its path")
+    job = {k: (os.path.abspath(v) if isinstance(v, str) and k in ("model", "face", "landmarks", "script", "voicevox",
+                                                                    "lab", "wav", "out", "render", "contact_sheet")
+               else v) for k, v in vars(args).items() if k not in ("run", "command")}
+    job["resolution"] = [int(x) for x in args.resolution.lower().split("x")]
+    with tempfile.TemporaryDirectory() as tmp:
+        job_path, summary_path = os.path.join(tmp, "job.json"), os.path.join(tmp, "summary.json")
+        job["summary"] = summary_path
+        with open(job_path, "w") as f:
+            json.dump(job, f)
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "jobs", "animate_job.py")
+        r = subprocess.run([blender, "-b", "--factory-startup", "--python", script, "--", job_path],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        for line in r.stderr.splitlines():
+            if line.startswith("animate:") or line.startswith("Traceback") or line.startswith("  "):
+                sys.stderr.write(line + "\n")
+        if os.path.exists(summary_path):
+            with open(summary_path) as f:
+                _write_json(json.load(f))
+        if r.returncode == 3:
+            raise SystemExit(3)
+        if r.returncode != 0:
+            raise HyojoError("Blender stopped (exit code %d); see the lines above" % r.returncode)
+
+
 def make_parser():
     p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -130,6 +178,36 @@ def make_parser():
     i = sub.add_parser("info", help="print what a model holds, as JSON")
     i.add_argument("--model", required=True)
     i.set_defaults(run=cmd_info)
+
+    sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")
+    sd.add_argument("--out", required=True)
+    sd.add_argument("--subjects", type=int, default=8)
+    sd.add_argument("--seed", type=int, default=0)
+    sd.add_argument("--new-faces", type=int, default=1, help="neutral faces not in the database (default 1)")
+    sd.set_defaults(run=cmd_sample_db)
+
+    an = sub.add_parser("animate", help="animate a face in headless Blender: keys, speech, .blend, clip")
+    an.add_argument("--model", required=True)
+    an.add_argument("--face", required=True, help="neutral face mesh (OBJ/PLY)")
+    an.add_argument("--landmarks", help="its landmarks (needed unless it has the template topology)")
+    an.add_argument("--text", help="what to say (kana, romaji or kanji)")
+    an.add_argument("--script", help="a clip script (.txt, one utterance per line) or subtitles (.srt)")
+    an.add_argument("--voicevox", help="VOICEVOX audio_query JSON for the timing")
+    an.add_argument("--lab", help=".lab phoneme labels for the timing")
+    an.add_argument("--wav", help="the voice, added as a sound strip (and to the MP4)")
+    an.add_argument("--out", help="write the scene as a .blend")
+    an.add_argument("--render", help="render an MP4 (H.264) clip")
+    an.add_argument("--contact-sheet", help="render a PNG with one tile per mouth target")
+    an.add_argument("--rate", type=float, help="morae per second (default 6.5)")
+    an.add_argument("--a", type=float, help="sigmoid coefficient (default 10)")
+    an.add_argument("--smile", type=float, default=0.0)
+    an.add_argument("--naming", choices=("hyojo", "vrm", "mmd"), default="hyojo")
+    an.add_argument("--start-frame", type=int, default=1)
+    an.add_argument("--fps", type=int, default=24)
+    an.add_argument("--resolution", default="960x720")
+    an.add_argument("--engine", choices=("EEVEE", "CYCLES", "WORKBENCH"), default="EEVEE")
+    an.add_argument("--view", choices=("front", "three_quarter"), default="front")
+    an.set_defaults(run=cmd_animate)
 
     from . import cli_morae
     cli_morae.add_parser(sub).set_defaults(run=cli_morae.run)

@@ -18,7 +18,7 @@ from hyojo.core.model import Model  # noqa: E402
 NAMES = ["neutral", "a", "i", "u", "e", "o", "smile_closed", "smile_open"]
 
 
-def add_face(name, vertices, mesh, offset_x, offset_z):
+def add_face(name, vertices, mesh, offset_x, offset_z, colors=None):
     # Model frame: y up, z forward (out of the face) -> Blender: z up, -y forward.
     v = np.empty_like(vertices)
     v[:, 0], v[:, 1], v[:, 2] = vertices[:, 0] + offset_x, -vertices[:, 2], vertices[:, 1] + offset_z
@@ -31,6 +31,11 @@ def add_face(name, vertices, mesh, offset_x, offset_z):
     me.polygons.add(len(counts))
     me.polygons.foreach_set("loop_start", mesh.face_offsets[:-1])
     me.polygons.foreach_set("loop_total", counts)
+    if colors is not None:
+        attribute = me.color_attributes.new("Col", "FLOAT_COLOR", "POINT")
+        rgba = np.ones((len(v), 4), np.float32)
+        rgba[:, :3] = colors
+        attribute.data.foreach_set("color", rgba.ravel())
     me.update()
     for p in me.polygons:
         p.use_smooth = True
@@ -53,7 +58,8 @@ def main():
     spacing, columns = 30.0, 4
     for k, name in enumerate(NAMES):
         vertices = face.vertices if name == "neutral" else model.generate(face.vertices, name, args.strength)
-        add_face(name, vertices, face, (k % columns - 1.5) * spacing, -(k // columns - 0.5) * spacing * 1.25)
+        add_face(name, vertices, face, (k % columns - 1.5) * spacing, -(k // columns - 0.5) * spacing * 1.25,
+                 face.colors)
     scene = bpy.context.scene
     cam_data = bpy.data.cameras.new("camera")
     cam_data.type = "ORTHO"
@@ -65,7 +71,7 @@ def main():
     scene.camera = cam
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.display.shading.light = "STUDIO"
-    scene.display.shading.color_type = "SINGLE"
+    scene.display.shading.color_type = "VERTEX" if face.colors is not None else "SINGLE"
     scene.display.shading.single_color = (0.8, 0.62, 0.52)
     scene.render.resolution_x, scene.render.resolution_y = 1200, 760
     scene.render.film_transparent = False

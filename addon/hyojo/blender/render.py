@@ -1,0 +1,183 @@
+"""Render preset for clips: a camera framed on the face from its landmarks (front or three-quarter),
+a three-point light rig, a material that shows the scan colours, EEVEE (or Cycles without the
+denoiser), MP4 (H.264, AAC when the scene has sound) and a PNG contact sheet of key frames."""
+import math
+import os
+import shutil
+import tempfile
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+MATERIAL = "Hyojo skin"
+
+
+def face_frame(obj, binding, landmarks=None):
+    """World-space (centre, forward, up, height) of the face: directions from the face binding
+    (model frame: +z forward, +y up), centre and size from the landmarks or the bounding box."""
+    rotation = obj.matrix_world.to_3x3()
+    frame = Matrix([list(r) for r in binding.frame]) if binding is not None else Matrix.Identity(3)
+    forward = (rotation @ (frame @ Vector((0, 0, 1)))).normalized()
+    up = (rotation @ (frame @ Vector((0, 1, 0)))).normalized()
+    if landmarks and {"pupil_left", "pupil_right", "lm08"} <= set(landmarks):
+        points = [obj.matrix_world @ Vector(landmarks[n]) for n in ("pupil_left", "pupil_right", "lm08")]
+        eyes = (points[0] + points[1]) / 2
+        centre = eyes + 0.35 * (points[2] - eyes)
+        height = 2.6 * (eyes - points[2]).length
+    else:
+        corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
+        centre = sum(corners, Vector()) / 8
+        height = max((c - centre).dot(up) for c in corners) * 2
+    return centre, forward, up, height
+
+
+def _look_at(obj, target, up):
+    """Point the object's -Z at `target` with its +Y along `up` (cameras and lights look down -Z)."""
+    direction = (target - obj.location).normalized()
+    y_axis = (up - direction * up.dot(direction)).normalized()
+    z_axis = -direction
+    x_axis = y_axis.cross(z_axis)
+    obj.rotation_euler = Matrix((x_axis, y_axis, z_axis)).transposed().to_euler()
+
+
+def skin_material(obj):
+    """A material that shows the mesh's colour attribute (the scan colours) as base colour."""
+    material = bpy.data.materials.get(MATERIAL) or bpy.data.materials.new(MATERIAL)
+    material.use_nodes = True
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    bsdf = next(n for n in nodes if n.type == "BSDF_PRINCIPLED")
+    bsdf.inputs["Roughness"].default_value = 0.55
+    colors = obj.data.color_attributes
+    if len(colors):
+        attribute = nodes.get("Hyojo colour") or nodes.new("ShaderNodeAttribute")
+        attribute.name = "Hyojo colour"
+        attribute.attribute_name = colors[0].name
+        links.new(attribute.outputs["Color"], bsdf.inputs["Base Color"])
+    else:
+        bsdf.inputs["Base Color"].default_value = (0.8, 0.62, 0.52, 1)
+    if not obj.data.materials:
+        obj.data.materials.append(material)
+    return material
+
+
+def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", resolution=(960, 720), fps=24):
+    """Camera, lights, material and render settings for `obj`; returns the camera object."""
+    bpy.context.view_layer.update()  # matrix_world must reflect the object's current transform
+    centre, forward, up, height = face_frame(obj, binding, landmarks)
+    if view == "three_quarter":
+        forward = (Matrix.Rotation(math.radians(35), 3, up) @ forward).normalized()
+    elif view != "front":
+        raise ValueError("unknown view %r (use front or three_quarter)" % view)
+    cam_data = bpy.data.cameras.get("Hyojo camera") or bpy.data.cameras.new("Hyojo camera")
+    cam_data.lens = 85
+    cam = bpy.data.objects.get("Hyojo camera") or bpy.data.objects.new("Hyojo camera", cam_data)
+    if cam.name not in scene.collection.objects:
+        scene.collection.objects.link(cam)
+    sensor_fit = cam_data.sensor_width
+    distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * 1.05
+    cam.location = centre + forward * distance
+    _look_at(cam, centre, up)
+    scene.camera = cam
+    side = forward.cross(up).normalized()
+    # (name, side, yaw, pitch, watts at 1 unit of distance): key, softer fill, rim from behind.
+    rig = [("key", 1.0, 45, 35, 10.0), ("fill", -1.0, 40, 10, 3.5), ("rim", 0.3, 160, 50, 8.0)]
+    for name, sign, yaw, pitch, power in rig:
+        data = bpy.data.lights.get("Hyojo " + name) or bpy.data.lights.new("Hyojo " + name, "AREA")
+        data.energy = power * distance ** 2  # same light on the face whatever the scene's scale
+        data.size = height * 0.6
+        light = bpy.data.objects.get("Hyojo " + name) or bpy.data.objects.new("Hyojo " + name, data)
+        if light.name not in scene.collection.objects:
+            scene.collection.objects.link(light)
+        direction = (Matrix.Rotation(math.radians(sign * yaw), 3, up) @ forward)
+        direction = (Matrix.Rotation(math.radians(pitch), 3, side) @ direction).normalized()
+        light.location = centre + direction * distance
+        _look_at(light, centre, up)
+    skin_material(obj)
+    world = scene.world or bpy.data.worlds.new("Hyojo world")
+    scene.world = world
+    world.color = (0.05, 0.05, 0.06)
+    if engine == "CYCLES":
+        scene.render.engine = "CYCLES"
+        scene.cycles.samples = 32
+        scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    elif engine == "EEVEE":
+        scene.render.engine = "BLENDER_EEVEE_NEXT" if bpy.app.version >= (4, 2, 0) else "BLENDER_EEVEE"
+    else:
+        scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    scene.render.fps = int(fps)
+    scene.render.fps_base = 1.0
+    return cam
+
+
+def has_sound(scene):
+    editor = scene.sequence_editor
+    if editor is None:
+        return False
+    strips = editor.strips_all if bpy.app.version >= (5, 0, 0) else editor.sequences_all
+    return any(s.type == "SOUND" for s in strips)
+
+
+def render_movie(scene, path, frame_start, frame_end):
+    """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first."""
+    path = os.path.abspath(path)
+    scene.frame_start, scene.frame_end = int(frame_start), int(frame_end)
+    settings = scene.render.image_settings
+    settings.file_format = "FFMPEG"
+    scene.render.ffmpeg.format = "MPEG4"
+    scene.render.ffmpeg.codec = "H264"
+    scene.render.ffmpeg.constant_rate_factor = "MEDIUM"
+    scene.render.ffmpeg.audio_codec = "AAC" if has_sound(scene) else "NONE"
+    scene.render.use_file_extension = False
+    tmp = os.path.join(os.path.dirname(path), ".tmp-" + os.path.basename(path))
+    scene.render.filepath = tmp
+    bpy.ops.render.render(animation=True)
+    os.replace(tmp, path)
+    return path
+
+
+def contact_sheet(scene, frames, path, columns=6, labels=None):
+    """One tile per frame (e.g. one per mora), rendered and tiled into one PNG."""
+    path = os.path.abspath(path)
+    folder = tempfile.mkdtemp(prefix="hyojo-sheet-")
+    settings = scene.render.image_settings
+    old_format = settings.file_format
+    settings.file_format = "PNG"
+    scene.render.use_stamp = bool(labels)
+    scene.render.use_stamp_note = bool(labels)
+    for flag in ("date", "time", "render_time", "frame", "scene", "camera", "lens", "filename", "memory"):
+        setattr(scene.render, "use_stamp_" + flag, flag == "frame")
+    tiles = []
+    try:
+        for k, frame in enumerate(frames):
+            scene.frame_set(int(frame))
+            if labels:
+                scene.render.stamp_note_text = labels[k]
+            scene.render.filepath = os.path.join(folder, "tile_%04d.png" % k)
+            bpy.ops.render.render(write_still=True)
+            image = bpy.data.images.load(scene.render.filepath)
+            w, h = image.size
+            tiles.append(np.array(image.pixels[:], np.float32).reshape(h, w, 4))
+            bpy.data.images.remove(image)
+        columns = min(columns, len(tiles))
+        rows = (len(tiles) + columns - 1) // columns
+        h, w = tiles[0].shape[:2]
+        sheet = np.zeros((rows * h, columns * w, 4), np.float32)
+        sheet[..., 3] = 1
+        for k, tile in enumerate(tiles):
+            r = rows - 1 - k // columns  # Blender images start at the bottom row
+            sheet[r * h:(r + 1) * h, (k % columns) * w:(k % columns + 1) * w] = tile
+        out = bpy.data.images.new("Hyojo contact sheet", columns * w, rows * h, alpha=True)
+        out.pixels.foreach_set(sheet.ravel())
+        out.filepath_raw = os.path.join(folder, "sheet.png")
+        out.file_format = "PNG"
+        out.save()
+        bpy.data.images.remove(out)
+        shutil.move(os.path.join(folder, "sheet.png"), path)
+    finally:
+        settings.file_format = old_format
+        scene.render.use_stamp = False
+        shutil.rmtree(folder, ignore_errors=True)
+    return path, len(tiles), (columns, rows)

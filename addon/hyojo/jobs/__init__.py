@@ -1,0 +1,1 @@
+"""Scripts that headless Blender runs for bin/hyojo (one job per process)."""
