@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo bench clean
+.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo demo-ict bench clean
 
 all: build
 
@@ -40,17 +40,26 @@ test-python:
 test-blender:
 	$(BLENDER) -b --factory-startup --python-exit-code 1 --python blender_tests/run_in_blender.py -- -q blender_tests
 
-# Until the sample-face generator lands, the demo uses a database made from ../shared's ICT corpus.
+# The built-in sample database -> model -> a face not in it says the paper's ten words and smiles.
 demo: build
-	@test -f $(SHARED)/tools/make_face_db.py || { echo "demo: needs ../shared/tools/make_face_db.py"; exit 1; }
-	mkdir -p $(DEMO_DIR)
-	$(PYTHON) $(SHARED)/tools/make_face_db.py --out $(DEMO_DIR)/db --subjects 12 --seed 1
-	bin/hyojo build-model --db $(DEMO_DIR)/db --out $(DEMO_DIR)/model.hyojo
-	for e in a i u e o smile_closed smile_open; do \
-	  bin/hyojo generate --model $(DEMO_DIR)/model.hyojo --face $(DEMO_DIR)/db/template.obj \
-	    --expression $$e --out $(DEMO_DIR)/template_$$e.obj || exit 1; \
-	done
-	@echo "demo: model $(DEMO_DIR)/model.hyojo; expressions of the generic face in $(DEMO_DIR)/template_*.obj"
+	mkdir -p out
+	bin/hyojo sample-db --out out/demo/db --subjects 8 --new-faces 1
+	bin/hyojo build-model --db out/demo/db --out out/demo/model.hyojo
+	bin/hyojo animate --model out/demo/model.hyojo --face out/demo/db/new_faces/s008.obj \
+	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
+	  --out out/demo.blend --contact-sheet out/demo_contact_sheet.png --render out/demo.mp4
+	@echo "demo: wrote out/demo.mp4, out/demo_contact_sheet.png and out/demo.blend"
+
+# The same on the ICT-derived database (real light-stage geometry), when ../shared is there.
+demo-ict: build
+	@test -f $(SHARED)/tools/make_face_db.py || { echo "demo-ict: needs ../shared/tools/make_face_db.py"; exit 1; }
+	mkdir -p out/demo-ict
+	$(PYTHON) $(SHARED)/tools/make_face_db.py --out out/demo-ict/db --subjects 24 --seed 1
+	bin/hyojo build-model --db out/demo-ict/db --out out/demo-ict/model.hyojo
+	bin/hyojo animate --model out/demo-ict/model.hyojo --face out/demo-ict/db/template.obj \
+	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
+	  --out out/demo-ict.blend --contact-sheet out/demo-ict_contact_sheet.png --render out/demo-ict.mp4
+	@echo "demo-ict: wrote out/demo-ict.mp4 and out/demo-ict_contact_sheet.png"
 
 bench: build
 	$(PYTHON) bench/bench_model.py --write-docs

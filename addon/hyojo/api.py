@@ -169,7 +169,19 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
         speech_keys.add_sound(bpy.context.scene, sound, start_frame)
     return {"label": label, "start_frame": int(start_frame), "end_frame": int(start_frame + track.frames[-1]),
             "morae": len(timeline.morae), "action": strip.action.name,
-            "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets]}
+            "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets],
+            "mora_frames": _mora_frames(timeline, track, start_frame)}
+
+
+def _mora_frames(timeline, track, start_frame):
+    """One (frame, kana) per spoken mora: the frame of its most important mouth target."""
+    from .core.speech import PRIORITY
+    best = {}
+    for t in track.targets:
+        if t.mora >= 0 and (t.mora not in best or PRIORITY[t.kind] > PRIORITY[best[t.mora].kind]):
+            best[t.mora] = t
+    return [(int(start_frame + best[k].frame), tm.mora.text) for k, tm in enumerate(timeline.morae)
+            if tm.mora.kind != "pause" and k in best]
 
 
 def bake_shapes(obj, model, track):
@@ -190,6 +202,20 @@ def bake_shapes(obj, model, track):
                 d += model.displacement_at(expression, q[expression], w[c])
         out[i] = binding.carry(d)
     return out
+
+
+def animate_expression(obj, expression, hold_seconds=1.0, start_frame=1, easing=None, a=None, naming=None):
+    """Show one expression (e.g. smile_open) for `hold_seconds`, eased in and out, as its own strip."""
+    import bpy
+    from .blender import speech_keys
+    from .core.speech import expression_track
+    names = _speech_names(obj, naming)
+    track = expression_track(expression, hold_seconds, _scene_fps(bpy.context.scene), easing=easing or "sigmoid", a=a)
+    strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, expression)
+    return {"label": expression, "start_frame": int(start_frame), "end_frame": int(start_frame + track.frames[-1]),
+            "morae": 0, "action": strip.action.name,
+            "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets],
+            "mora_frames": [(int(start_frame + track.targets[1].frame), expression)]}
 
 
 def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None,
@@ -233,6 +259,13 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
     results, t = [], 0.0
     for u in read_script(bpy_path(path)):
         try:
+            if u.expression:
+                result = animate_expression(obj, u.expression, u.hold, start_frame + int(round((u.start if u.start
+                                            is not None else t) * fps)), easing, a, naming)
+                result["line"] = u.line
+                results.append(result)
+                t = (u.start if u.start is not None else t) + u.hold + 0.7 + GAP_SECONDS
+                continue
             morae = text_to_morae(u.text)
             start = u.start if u.start is not None else t
             rate = u.rate or MORAE_PER_SECOND_DEFAULT

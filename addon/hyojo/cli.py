@@ -207,6 +207,7 @@ def make_parser():
     an.add_argument("--resolution", default="960x720")
     an.add_argument("--engine", choices=("EEVEE", "CYCLES", "WORKBENCH"), default="EEVEE")
     an.add_argument("--view", choices=("front", "three_quarter"), default="front")
+    an.add_argument("--samples", type=int, default=16, help="render samples (EEVEE/Cycles)")
     an.set_defaults(run=cmd_animate)
 
     from . import cli_morae

@@ -61,7 +61,8 @@ def skin_material(obj):
     return material
 
 
-def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", resolution=(960, 720), fps=24):
+def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", resolution=(960, 720), fps=24,
+          samples=16):
     """Camera, lights, material and render settings for `obj`; returns the camera object."""
     bpy.context.view_layer.update()  # matrix_world must reflect the object's current transform
     centre, forward, up, height = face_frame(obj, binding, landmarks)
@@ -99,10 +100,11 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     world.color = (0.05, 0.05, 0.06)
     if engine == "CYCLES":
         scene.render.engine = "CYCLES"
-        scene.cycles.samples = 32
+        scene.cycles.samples = max(16, samples)
         scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
     elif engine == "EEVEE":
         scene.render.engine = "BLENDER_EEVEE_NEXT" if bpy.app.version >= (4, 2, 0) else "BLENDER_EEVEE"
+        scene.eevee.taa_render_samples = samples
     else:
         scene.render.engine = "BLENDER_WORKBENCH"
     scene.render.resolution_x, scene.render.resolution_y = resolution

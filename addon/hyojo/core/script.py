@@ -4,6 +4,7 @@ Plain text, one utterance per line::
 
     # comments and blank lines are skipped
     0.5  だいがく            <- optional start time in seconds, then the text
+    [expression smile_open 1.5]  <- show an expression for 1.5 s (eased in and out)
     アメリカ [smile 0.4]     <- optional tags: [smile S] smiles at strength S (0..1) while talking
     [rate 8] キネクト        <- [rate R] morae per second for this line
 
@@ -17,6 +18,7 @@ from typing import List, Optional
 from .errors import HyojoError
 
 GAP_SECONDS = 0.5
+_EXPRESSION_LINE = re.compile(r"^\[expression\s+(\w+)(?:\s+([0-9.]+))?\]$")
 _TAG = re.compile(r"\[(smile|rate)\s+([-+0-9.]+)\]")
 _START = re.compile(r"^\s*(\d+(?:\.\d*)?)\s*s?\s+(.*)$")
 _SRT_TIME = re.compile(r"(\d+):(\d\d):(\d\d)[,.](\d{1,3})\s*-->\s*(\d+):(\d\d):(\d\d)[,.](\d{1,3})")
@@ -30,6 +32,8 @@ class Utterance:
     smile: float = 0.0
     rate: Optional[float] = None
     line: int = 0                  # where it came from, for messages
+    expression: Optional[str] = None  # [expression NAME SECONDS]: show an expression, say nothing
+    hold: float = 1.0
 
 
 def _tags(text, where):
@@ -61,6 +65,11 @@ def parse_text_script(text, name="script") -> List[Utterance]:
         m = _START.match(line)
         if m:
             start, line = float(m.group(1)), m.group(2)
+        held = _EXPRESSION_LINE.match(line.strip())
+        if held:
+            out.append(Utterance(held.group(1), start, None, 0.0, None, number, held.group(1),
+                                 float(held.group(2) or 1.0)))
+            continue
         body, smile, rate = _tags(line, where)
         if not body:
             raise HyojoError("%s: nothing to say" % where)

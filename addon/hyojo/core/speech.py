@@ -122,18 +122,35 @@ class MouthTrack:
     targets: List[Target]    # snapped targets (frame, weights, kind)
 
 
-def mouth_track(timeline, easing="sigmoid", a=None, smile: Optional[np.ndarray] = None) -> MouthTrack:
-    """Per-frame key values for a timeline. ``smile``: a smile strength per frame (or a number)."""
-    if not timeline.morae:
-        raise HyojoError("nothing to say: the text has no morae")
-    targets = snap_targets(mouth_targets(timeline), timeline.fps)
+def expression_track(expression, hold_seconds, fps, ramp_seconds=0.35, easing="sigmoid", a=None) -> MouthTrack:
+    """A held expression: neutral, eased in over ``ramp_seconds``, held, eased out."""
+    if expression not in CHANNELS:
+        raise HyojoError("unknown expression %r (use %s)" % (expression, ", ".join(CHANNELS)))
+    w = np.zeros(len(CHANNELS))
+    w[CHANNELS.index(expression)] = 1.0
+    times = [0.0, ramp_seconds, ramp_seconds + hold_seconds, 2 * ramp_seconds + hold_seconds]
+    targets = [Target(t, w if 0 < k < 3 else np.zeros(len(CHANNELS)), "vowel" if 0 < k < 3 else "rest")
+               for k, t in enumerate(times)]
+    targets = snap_targets(targets, fps)
+    return _sample(targets, easing, a)
+
+
+def _sample(targets, easing, a):
     key_frames = np.array([t.frame for t in targets], float)
     key_weights = np.stack([t.weights for t in targets])
     frames = np.arange(int(key_frames[0]), int(key_frames[-1]) + 1)
     segment = np.clip(np.searchsorted(key_frames, frames, side="right") - 1, 0, len(targets) - 2)
     span = key_frames[segment + 1] - key_frames[segment]
     p = ease_array((frames - key_frames[segment]) / span, easing, a)[:, None]
-    weights = key_weights[segment] + p * (key_weights[segment + 1] - key_weights[segment])
+    return MouthTrack(frames, key_weights[segment] + p * (key_weights[segment + 1] - key_weights[segment]), targets)
+
+
+def mouth_track(timeline, easing="sigmoid", a=None, smile: Optional[np.ndarray] = None) -> MouthTrack:
+    """Per-frame key values for a timeline. ``smile``: a smile strength per frame (or a number)."""
+    if not timeline.morae:
+        raise HyojoError("nothing to say: the text has no morae")
+    track = _sample(snap_targets(mouth_targets(timeline), timeline.fps), easing, a)
+    frames, weights, targets = track.frames, track.weights, track.targets
     if smile is not None:
         s = np.clip(np.broadcast_to(np.asarray(smile, float), frames.shape), 0.0, 1.0)[:, None]
         weights = (1.0 - s) * weights

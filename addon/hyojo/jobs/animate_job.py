@@ -83,7 +83,8 @@ def run(job):
     binding = api.binding_of(obj)
     lm_local = landmarks or template_landmarks_on(obj, model)
     render.setup(scene, obj, binding, lm_local, view=job.get("view", "front"), engine=job.get("engine", "EEVEE"),
-                 resolution=tuple(job.get("resolution", (960, 720))), fps=scene.render.fps)
+                 resolution=tuple(job.get("resolution", (960, 720))), fps=scene.render.fps,
+                 samples=int(job.get("samples", 16)))
     if job.get("out"):
         out = os.path.abspath(job["out"])
         tmp = os.path.join(os.path.dirname(out), ".tmp-" + os.path.basename(out))
@@ -91,14 +92,14 @@ def run(job):
         os.replace(tmp, out)
         say("wrote %s" % out)
     summary = {"frames": [start, end], "utterances": len(ok), "failed": failed,
-               "morae": sum(r["morae"] for r in ok)}
+               "morae": sum(len(r["mora_frames"]) for r in ok),
+               "mora_frames": [f for r in ok for f, _ in r["mora_frames"]]}
     if job.get("contact_sheet"):
         frames, labels = [], []
-        for r in ok:
-            for frame, kind in r["targets"]:
-                if kind in ("vowel", "closure"):
-                    frames.append(frame)
-                    labels.append("%s %s" % (r["label"], kind))
+        for r in ok:  # one tile per mora (per held expression)
+            for frame, kana in r["mora_frames"]:
+                frames.append(frame)
+                labels.append("%s: %s" % (r["label"], kana))
         path, tiles, grid = render.contact_sheet(scene, frames, job["contact_sheet"], labels=labels)
         summary.update(contact_sheet=path, tiles=tiles, grid=list(grid))
         say("wrote %s (%d tiles)" % (path, tiles))
