@@ -99,14 +99,61 @@ def cmd_sample_db(args):
 
 
 def cmd_animate(args):
-    import shutil
-    import subprocess
-    import tempfile
     sources = [x for x in (args.text, args.script, args.voicevox, args.lab) if x]
     if len(sources) != 1:
         raise HyojoError("give exactly one of --text, --script, --voicevox, --lab")
+    if args.each_line:
+        return _animate_each_line(args)
+    _animate_one(args)
+
+
+def _animate_each_line(args):
+    """One clip per script line: OUT_DIR/NNN.blend (+ .mp4 with --render, + .png with --contact-sheet)."""
+    import copy
+    import tempfile
+    from .core.script import read_script
+    if not args.script or not args.out_dir:
+        raise HyojoError("--each-line needs --script and --out-dir")
+    lines = read_script(args.script)
+    os.makedirs(args.out_dir, exist_ok=True)
+    progress = ProgressLine("animate")
+    done, failed = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, u in enumerate(lines):
+            one = copy.copy(args)
+            stem = os.path.join(os.path.abspath(args.out_dir), "%03d" % u.line)
+            line_script = os.path.join(tmp, "line_%03d.txt" % u.line)
+            with open(line_script, "w", encoding="utf-8") as f:
+                f.write(("[expression %s %g]" % (u.expression, u.hold)) if u.expression else
+                        "%s%s%s" % (u.text, " [smile %g]" % u.smile if u.smile else "",
+                                    " [rate %g]" % u.rate if u.rate else ""))
+                f.write("\n")
+            one.script, one.each_line = line_script, False
+            one.out = stem + ".blend"
+            one.render = stem + ".mp4" if args.render else None
+            one.contact_sheet = stem + ".png" if args.contact_sheet else None
+            progress(k / len(lines), "line %d: %s" % (u.line, u.text))
+            try:
+                _animate_one(one, quiet=True)
+                done.append({"line": u.line, "text": u.text, "blend": one.out, "mp4": one.render, "png": one.contact_sheet})
+            except (HyojoError, SystemExit) as error:
+                failed.append({"line": u.line, "text": u.text, "error": str(error)})
+                sys.stderr.write("animate: line %d failed: %s\n" % (u.line, error))
+        progress(1.0, "done")
+    _write_json({"clips": done, "failed": failed})
+    sys.stderr.write("animate: %d clips written to %s, %d lines failed\n" % (len(done), args.out_dir, len(failed)))
+    if failed:
+        raise SystemExit(3)
+
+
+def _animate_one(args, quiet=False):
+    import shutil
+    import subprocess
+    import tempfile
     if not (args.out or args.render or args.contact_sheet):
         raise HyojoError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
+    if args.render and not args.render.lower().endswith(".mp4"):
+        raise HyojoError("%s: --render writes MP4 files; name it .mp4" % args.render)
     for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
         if path and not os.path.exists(path):
             raise HyojoError("%s: file not found" % path)
@@ -115,7 +162,7 @@ def cmd_animate(args):
         raise HyojoError("Blender is not installed (Debian package blender), or set BLENDER to its path")
     job = {k: (os.path.abspath(v) if isinstance(v, str) and k in ("model", "face", "landmarks", "script", "voicevox",
                                                                     "lab", "wav", "out", "render", "contact_sheet")
-               else v) for k, v in vars(args).items() if k not in ("run", "command")}
+               else v) for k, v in vars(args).items() if k not in ("run", "command", "each_line", "out_dir")}
     job["resolution"] = [int(x) for x in args.resolution.lower().split("x")]
     with tempfile.TemporaryDirectory() as tmp:
         job_path, summary_path = os.path.join(tmp, "job.json"), os.path.join(tmp, "summary.json")
@@ -125,16 +172,20 @@ def cmd_animate(args):
         script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "jobs", "animate_job.py")
         r = subprocess.run([blender, "-b", "--factory-startup", "--python", script, "--", job_path],
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        reasons = []
         for line in r.stderr.splitlines():
             if line.startswith("animate:") or line.startswith("Traceback") or line.startswith("  "):
-                sys.stderr.write(line + "\n")
-        if os.path.exists(summary_path):
+                if not quiet:
+                    sys.stderr.write(line + "\n")
+                if "failed:" in line or "error:" in line:
+                    reasons.append(line.split("failed:" if "failed:" in line else "error:", 1)[1].strip())
+        if os.path.exists(summary_path) and not quiet:
             with open(summary_path) as f:
                 _write_json(json.load(f))
         if r.returncode == 3:
-            raise SystemExit(3)
+            raise HyojoError("some lines failed (see above)") if quiet else SystemExit(3)
         if r.returncode != 0:
-            raise HyojoError("Blender stopped (exit code %d); see the lines above" % r.returncode)
+            raise HyojoError(reasons[0] if reasons else "Blender stopped (exit code %d)" % r.returncode)
 
 
 def make_parser():
@@ -208,6 +259,9 @@ def make_parser():
     an.add_argument("--engine", choices=("EEVEE", "CYCLES", "WORKBENCH"), default="EEVEE")
     an.add_argument("--view", choices=("front", "three_quarter"), default="front")
     an.add_argument("--samples", type=int, default=16, help="render samples (EEVEE/Cycles)")
+    an.add_argument("--each-line", action="store_true",
+                    help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
+    an.add_argument("--out-dir", help="folder for --each-line clips")
     an.set_defaults(run=cmd_animate)
 
     from . import cli_morae
