@@ -20,6 +20,9 @@ def _classes():
     from .editor.model.import_ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks
     from .editor.model.panel import HYOJO_PT_database, HYOJO_PT_model
     from .editor.model.property_group import HyojoDatabaseRow, HyojoSceneSettings
+    from .editor.render.ops import HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet, HYOJO_OT_setup_render
+    from .editor.render.panel import HYOJO_PT_render
+    from .editor.render.property_group import HyojoRenderSettings
     from .editor.speech.ops import HYOJO_OT_animate_speech
     from .editor.speech.panel import HYOJO_PT_animate
     from .editor.speech.property_group import HyojoSpeechSettings
@@ -28,7 +31,9 @@ def _classes():
             HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
             HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmark_menu,
             HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions,
-            HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate]
+            HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate,
+            HyojoRenderSettings, HYOJO_OT_setup_render, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
+            HYOJO_PT_render]
 
 
 def register():
@@ -52,6 +57,8 @@ def register():
     bpy.types.Object.hyojo = bpy.props.PointerProperty(type=HyojoObjectSettings)
     from .editor.speech.property_group import HyojoSpeechSettings
     bpy.types.Scene.hyojo_speech = bpy.props.PointerProperty(type=HyojoSpeechSettings)
+    from .editor.render.property_group import HyojoRenderSettings
+    bpy.types.Scene.hyojo_render = bpy.props.PointerProperty(type=HyojoRenderSettings)
     bpy.types.WindowManager.hyojo_last_error = bpy.props.StringProperty()
     bpy.app.handlers.load_post.append(reload_model_on_open)
     _handlers.append(reload_model_on_open)
@@ -62,7 +69,7 @@ def unregister():
         if handler in bpy.app.handlers.load_post:
             bpy.app.handlers.load_post.remove(handler)
     _handlers.clear()
-    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Scene, "hyojo_speech"), (bpy.types.Object, "hyojo"),
+    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Scene, "hyojo_speech"), (bpy.types.Scene, "hyojo_render"), (bpy.types.Object, "hyojo"),
                         (bpy.types.WindowManager, "hyojo_last_error")):
         if hasattr(owner, name):
             delattr(owner, name)
