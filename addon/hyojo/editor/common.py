@@ -19,6 +19,13 @@ def report_failure(operator, error):
     return {"CANCELLED"}
 
 
+class SidebarPanel:
+    """Where every Hyojo panel lives: the 3D view's sidebar, tab Hyojo."""
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Hyojo"
+
+
 class Progress:
     """Blender's progress bar and status text for long work, as a (fraction, text) callback."""
 

@@ -1,14 +1,13 @@
 """The one panel registered when the native module cannot be loaded: what is wrong, how to fix it."""
 import bpy
 
+from .common import SidebarPanel
 
-class HYOJO_PT_native_error(bpy.types.Panel):
+
+class HYOJO_PT_native_error(SidebarPanel, bpy.types.Panel):
     """Shown instead of everything else when the native module cannot be loaded."""
     bl_label = "Hyojo"
     bl_idname = "HYOJO_PT_native_error"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
     message = ""
 
     def draw(self, context):

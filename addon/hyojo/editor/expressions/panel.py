@@ -1,17 +1,16 @@
 """Sidebar section Expressions: target face, naming, live strength sliders, landmarks."""
 import bpy
 
+from ..common import SidebarPanel
+
 from ... import api
 from ...blender import shape_keys
 from ...core.expressions import LEARNT_EXPRESSIONS
 
 
-class HYOJO_PT_expressions(bpy.types.Panel):
+class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
     bl_label = "Expressions"
     bl_idname = "HYOJO_PT_expressions"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
 
     def draw(self, context):
         layout = self.layout

@@ -1,6 +1,8 @@
 """Sidebar sections Database and Model."""
 import bpy
 
+from ..common import SidebarPanel
+
 from ...core.expressions import ALL_EXPRESSIONS
 from .property_group import settings
 
@@ -8,12 +10,9 @@ MAX_ROWS = 8  # subjects listed in the sidebar; the rest are counted
 SHORT = {"neutral": "N", "a": "a", "i": "i", "u": "u", "e": "e", "o": "o", "smile_closed": "S", "smile_open": "O"}
 
 
-class HYOJO_PT_database(bpy.types.Panel):
+class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
     bl_label = "Database"
     bl_idname = "HYOJO_PT_database"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
 
     def draw(self, context):
         s = settings(context)
@@ -39,12 +38,9 @@ class HYOJO_PT_database(bpy.types.Panel):
                 layout.label(text="... %d subjects in all" % len(s.database_rows))
 
 
-class HYOJO_PT_model(bpy.types.Panel):
+class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
     bl_label = "Model"
     bl_idname = "HYOJO_PT_model"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
 
     def draw(self, context):
         s = settings(context)

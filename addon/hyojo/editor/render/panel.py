@@ -1,13 +1,12 @@
 """Sidebar section Render."""
 import bpy
 
+from ..common import SidebarPanel
 
-class HYOJO_PT_render(bpy.types.Panel):
+
+class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
     bl_label = "Render"
     bl_idname = "HYOJO_PT_render"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
 
     def draw(self, context):
         s = context.scene.hyojo_render

@@ -1,13 +1,12 @@
 """Sidebar section Animate."""
 import bpy
 
+from ..common import SidebarPanel
 
-class HYOJO_PT_animate(bpy.types.Panel):
+
+class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
     bl_label = "Animate"
     bl_idname = "HYOJO_PT_animate"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Hyojo"
 
     def draw(self, context):
         s = context.scene.hyojo_speech
