@@ -188,6 +188,25 @@ def _animate_one(args, quiet=False):
             raise HyojoError(reasons[0] if reasons else "Blender stopped (exit code %d)" % r.returncode)
 
 
+def cmd_evaluate(args):
+    from .core.database import load_database
+    from .core.evaluation import evaluate
+    from .core.evaluation_report import write_report
+    methods = [m for m in args.methods.split(",") if m]
+    for m in methods:
+        if m not in ("rbf", "linear", "lda"):
+            raise HyojoError("--methods: unknown method %r (use rbf, linear, lda)" % m)
+    try:
+        strengths = [float(q) for q in args.strengths.split(",") if q]
+    except ValueError:
+        raise HyojoError("--strengths must be numbers separated by commas, got %r" % args.strengths) from None
+    db = load_database(args.db, progress=ProgressLine("evaluate: reading"))
+    report = evaluate(db, methods=methods, strengths=strengths, words=not args.no_words,
+                      progress=ProgressLine("evaluate"), max_subjects=args.max_subjects)
+    summary = write_report(report, args.out_dir)
+    sys.stderr.write("evaluate: wrote %s (report.json, plots)\n" % summary)
+
+
 def make_parser():
     p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -263,6 +282,15 @@ def make_parser():
                     help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
     an.add_argument("--out-dir", help="folder for --each-line clips")
     an.set_defaults(run=cmd_animate)
+
+    ev = sub.add_parser("evaluate", help="leave-one-subject-out evaluation with machine observers")
+    ev.add_argument("--db", required=True)
+    ev.add_argument("--out-dir", required=True)
+    ev.add_argument("--methods", default="rbf,linear,lda")
+    ev.add_argument("--strengths", default="0,0.5,1,2")
+    ev.add_argument("--max-subjects", type=int, default=None, help="hold out only the first N subjects")
+    ev.add_argument("--no-words", action="store_true", help="skip the ten-word DTW test")
+    ev.set_defaults(run=cmd_evaluate)
 
     from . import cli_morae
     cli_morae.add_parser(sub).set_defaults(run=cli_morae.run)
