@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo demo-ict bench clean
+.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo demo-ict evaluate bench clean
 
 all: build
 
@@ -60,6 +60,14 @@ demo-ict: build
 	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
 	  --out out/demo-ict.blend --contact-sheet out/demo-ict_contact_sheet.png --render out/demo-ict.mp4
 	@echo "demo-ict: wrote out/demo-ict.mp4 and out/demo-ict_contact_sheet.png"
+
+# The committed evaluation (docs/evaluation.md): 40 ICT-derived subjects, seed 0, all methods.
+evaluate: build
+	@test -f $(SHARED)/tools/make_face_db.py || { echo "evaluate: needs ../shared/tools/make_face_db.py"; exit 1; }
+	$(PYTHON) $(SHARED)/tools/make_face_db.py --out out/eval/db --subjects 40 --seed 0
+	bin/hyojo evaluate --db out/eval/db --out-dir out/eval
+	mkdir -p docs/images/evaluation && cp out/eval/*.png docs/images/evaluation/
+	@echo "evaluate: out/eval/summary.md; plots copied to docs/images/evaluation/"
 
 bench: build
 	$(PYTHON) bench/bench_model.py --write-docs

@@ -68,6 +68,16 @@ def main():
     coords = shape_keys.basis_positions(obj).ravel().copy()
     update = best(slider)
     raw = best(lambda: block.data.foreach_set("co", coords))
+    # Writing the 7 expression keys on a template-topology face vs 7 raw foreach_set calls.
+    template_face = bpy.data.objects.new("template_face", mesh_arrays.new_mesh(
+        "template_face", db.expression_mesh("s011", "neutral"), db.topology.face_offsets, db.topology.face_indices))
+    bpy.context.scene.collection.objects.link(template_face)
+    api.add_expression_shape_keys(template_face, model)
+    blocks = [b for b in template_face.data.shape_keys.key_blocks][1:]
+    flat = shape_keys.basis_positions(template_face).ravel().copy()
+    write_keys = best(lambda: api.add_expression_shape_keys(template_face, model), 10)
+    raw_keys = best(lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
+
     # Keying 1,000 morae: 100 utterances of 10 morae each, planned timing, one Action per utterance.
     bpy.context.scene.render.fps = 24
     t = time.perf_counter()
@@ -82,6 +92,8 @@ def main():
         "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
         "",
+        "| writing the 7 expression keys, %d-vertex template-topology face | %.2f ms | 7 raw `foreach_set` | %.2f ms "
+        "| %.2fx |" % (len(template_face.data.vertices), 1e3 * write_keys, 1e3 * raw_keys, write_keys / raw_keys),
         "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"
         % (keying, keying / 10),
         "",
