@@ -29,3 +29,9 @@ def mesh_db_dir(tmp_path_factory):
 def mesh_db(mesh_db_dir):
     from hyojo.core.database import load_database
     return load_database(mesh_db_dir)
+
+
+@pytest.fixture(scope="session")
+def scan_db_dir(tmp_path_factory):
+    """One subject's 8 simulated range scans (own topology, pose jitter, noise) with ground truth."""
+    return make_face_db(tmp_path_factory.mktemp("db_scan") / "db", 1, "--kind", "scan")

@@ -4,6 +4,8 @@ import json
 import os
 import sys
 
+import numpy as np
+
 from .core.errors import HyojoError
 from .core.progress import ProgressLine
 
@@ -18,13 +20,27 @@ def _write_json(data, out=None):
 
 
 def cmd_build_model(args):
-    from .core.model import build_model_from_folder
+    from .core.model import build_model, build_model_from_folder
     if os.path.abspath(args.out) == os.path.abspath(args.db):
         raise HyojoError("--out must be a file, not the database folder")
     progress = None if args.quiet else ProgressLine("build-model")
-    model, db = build_model_from_folder(
-        args.db, progress=progress, method=args.method, components=args.components,
-        variance=args.variance, C=args.C, gamma=args.gamma, delta=args.delta)
+    options = dict(method=args.method, components=args.components, variance=args.variance, C=args.C,
+                   gamma=args.gamma, delta=args.delta)
+    if args.template or args.template_landmarks:
+        if not (args.template and args.template_landmarks):
+            raise HyojoError("--template and --template-landmarks go together")
+        from .core.registration import register_database
+        db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
+                                                  progress=ProgressLine("build-model: registering"),
+                                                  skip_failed=args.skip_failed)
+        for (subject, expression), error in sorted(failures.items()):
+            sys.stderr.write("build-model: skipped %s/%s: %s\n" % (subject, expression, error))
+        mean = np.mean([r["mean_distance_mm"] for r in reports.values()])
+        sys.stderr.write("build-model: registered %d scans (mean distance to the scans %.3f mm)\n"
+                         % (len(reports), mean))
+        model = build_model(db, progress=progress, **options)
+    else:
+        model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):
             sys.stderr.write("build-model: subject %s lacks %s; those were skipped\n" % (subject, ", ".join(names)))
@@ -34,6 +50,22 @@ def cmd_build_model(args):
                      "cross-validated accuracy %.1f%%)\n"
                      % (args.out, len(info["subjects"]), info["components"], 100 * info["explained_variance"],
                         100 * info["classifier"]["cv_accuracy"]))
+
+
+def cmd_register(args):
+    from .core.meshio import read_mesh, write_mesh
+    from .core.registration import read_landmarks, register_files
+    template = read_mesh(args.template)
+    result = register_files(template, read_landmarks(args.template_landmarks), args.scan, args.landmarks,
+                            progress=ProgressLine("register"))
+    vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
+    write_mesh(args.out, vertices, template.face_offsets, template.face_indices, result["colors"])
+    report = dict(result["report"], frame=args.frame, out=os.path.abspath(args.out))
+    if args.report:
+        _write_json(report, args.report)
+    sys.stderr.write("register: wrote %s (mean distance to the scan %.3f mm, landmarks %.2f mm, unmatched %.1f%%)\n"
+                     % (args.out, report["mean_distance_mm"], report["landmark_mean_mm"],
+                        100 * report["unmatched_fraction"]))
 
 
 def _load_face(model, path):
@@ -224,6 +256,9 @@ def make_parser():
     b.add_argument("--gamma", type=float, default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
     b.add_argument("--delta", type=float, default=0.0,
                    help="step length of one unit of strength in PCA units (default: each class's spread)")
+    b.add_argument("--template", help="register raw scans onto this template mesh first")
+    b.add_argument("--template-landmarks", help="the template's landmarks")
+    b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
     b.add_argument("--quiet", action="store_true", help="no progress lines")
     b.set_defaults(run=cmd_build_model)
 
@@ -248,6 +283,16 @@ def make_parser():
     i = sub.add_parser("info", help="print what a model holds, as JSON")
     i.add_argument("--model", required=True)
     i.set_defaults(run=cmd_info)
+
+    rg = sub.add_parser("register", help="fit the template to one raw scan (template topology out)")
+    rg.add_argument("--template", required=True)
+    rg.add_argument("--template-landmarks", required=True)
+    rg.add_argument("--scan", required=True, help="OBJ/PLY scan (triangulated)")
+    rg.add_argument("--landmarks", help="its landmarks (default: SCAN.landmarks.json)")
+    rg.add_argument("--out", required=True)
+    rg.add_argument("--frame", choices=("scan", "normalized"), default="scan")
+    rg.add_argument("--report", help="write the residual report as JSON")
+    rg.set_defaults(run=cmd_register)
 
     sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")
     sd.add_argument("--out", required=True)

@@ -92,7 +92,7 @@ def landmarks_file_for(mesh_path):
     return candidate if os.path.exists(candidate) else None
 
 
-def _files_from_manifest(root):
+def _files_from_manifest(root, allow_scans=False):
     path = os.path.join(root, "manifest.json")
     try:
         with open(path, encoding="utf-8") as f:
@@ -100,7 +100,7 @@ def _files_from_manifest(root):
         entries = manifest["subjects"]
     except (OSError, ValueError, KeyError, TypeError) as error:
         raise HyojoError("%s: not a readable database manifest (%s)" % (path, error)) from None
-    if manifest.get("kind") == "scan":
+    if manifest.get("kind") == "scan" and not allow_scans:
         raise HyojoError("%s: this database holds raw scans; register them onto a template first "
                          "(bin/hyojo build-model --db DIR --template T.obj --template-landmarks T.json)" % path)
     files, order = {}, []
@@ -168,7 +168,7 @@ def scan_database_folder(root):
     if not os.path.isdir(root):
         raise HyojoError("%s: database folder not found" % root)
     if os.path.exists(os.path.join(root, "manifest.json")):
-        order, files = _files_from_manifest(root)[:2]
+        order, files = _files_from_manifest(root, allow_scans=True)[:2]
     else:
         order, files = _files_from_folder(root)[:2]
     return order, files

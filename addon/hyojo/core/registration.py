@@ -1,0 +1,100 @@
+"""Raw scans to the template topology (the paper's normalisation and resampling), file level.
+
+`register_files` fits the template to one scan; `register_database` does every scan of a scan
+database (in parallel, progress per scan) and returns a Database in template topology, in the
+paper's normalised frame (pupils on x, glabella at the origin, glabella-subnasale on -y), ready
+for build_model. The geometry work is native (native/core/src/registration/).
+"""
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from .. import native
+from .database import Database, landmarks_file_for, scan_database_folder
+from .errors import HyojoError, native_call
+from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
+from .meshio import Mesh, read_mesh
+
+
+def read_landmarks(path):
+    """JSON ({"units", "points"}), MeshLab .pp or CSV name,x,y,z -> (names, points (L, 3), units)."""
+    data = native_call(native.load().read_landmarks, os.fspath(path))
+    return list(data["names"]), np.asarray(data["points"], np.float32), data["units"]
+
+
+def _similarity_apply(sim, points):
+    r, t, s = np.asarray(sim["R"], float), np.asarray(sim["t"], float), float(sim["s"])
+    return (s * np.asarray(points, float) @ r.T + t).astype(np.float32)
+
+
+def register_files(template, template_landmarks, scan_path, landmarks_path=None, progress=None, **options):
+    """Register the template (a Mesh and (names, points, units)) to one scan file. Returns the
+    native result dict: vertices (scan frame), vertices_normalized, colors, matched, report, ..."""
+    scan = read_mesh(scan_path)
+    landmarks_path = landmarks_path or landmarks_file_for(os.fspath(scan_path))
+    if not landmarks_path:
+        raise HyojoError("%s: no landmarks file (expected %s)" % (scan_path, os.path.splitext(os.fspath(scan_path))[0]
+                                                                  + ".landmarks.json"))
+    if scan.face_count == 0:
+        raise HyojoError("%s: a point cloud; registration needs a triangulated scan (mesh faces)" % scan_path)
+    names, points, units = read_landmarks(landmarks_path)
+    tnames, tpoints, tunits = template_landmarks
+    try:
+        return native_call(native.load().register_scan, template.vertices, template.face_offsets,
+                           template.face_indices, tnames, tpoints, scan.vertices, scan.face_offsets,
+                           scan.face_indices, scan.colors, names, points, template_units=tunits or "",
+                           scan_units=units or "", progress=progress, **options)
+    except HyojoError as error:
+        raise HyojoError("%s: %s" % (scan_path, error)) from None
+
+
+def register_database(root, template_path, template_landmarks_path, jobs=2, progress=None, skip_failed=False):
+    """Register every scan of a database folder onto the template. Returns (Database, reports,
+    failures). Without skip_failed, any failure raises HyojoError listing every failed scan."""
+    template = read_mesh(template_path)
+    template_landmarks = read_landmarks(template_landmarks_path)
+    subjects, files = scan_database_folder(root)
+    keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
+    results, failures, reports = {}, {}, {}
+
+    def one(key):
+        try:
+            return key, register_files(template, template_landmarks, files[key]), None
+        except HyojoError as error:
+            return key, None, str(error)
+
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for k, (key, result, error) in enumerate(pool.map(one, keys)):
+            if error:
+                failures[key] = error
+            else:
+                results[key] = result
+                reports[key] = result["report"]
+            if progress:
+                progress((k + 1) / len(keys), "%s %s %s" % (key[0], key[1], "failed" if error else
+                         "%.2f mm" % result["report"]["mean_distance_mm"]))
+    if failures and not skip_failed:
+        raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
+            "%s/%s: %s" % (s, e, msg) for (s, e), msg in sorted(failures.items()))))
+    kept = [s for s in subjects if (s, "neutral") in results]
+    if len(kept) < 2:
+        raise HyojoError("%s: fewer than 2 subjects have a registered neutral scan" % root)
+    units = {results[(s, "neutral")]["report"]["scan_units"] for s in kept}
+    if len(units) > 1:
+        raise HyojoError("%s: the scans mix units %s; convert them to one" % (root, ", ".join(sorted(units))))
+    expression_keys = [(s, e) for s in kept for e in LEARNT_EXPRESSIONS if (s, e) in results]
+    first = results[(kept[0], "neutral")]
+    names, points, _ = template_landmarks
+    db = Database(
+        root=os.fspath(root), subjects=kept,
+        neutrals=np.stack([results[(s, "neutral")]["vertices_normalized"] for s in kept]),
+        expressions=np.stack([results[k]["vertices_normalized"] for k in expression_keys]),
+        subject_of=np.array([kept.index(s) for s, _ in expression_keys], np.int32),
+        expression_of=np.array([LEARNT_EXPRESSIONS.index(e) for _, e in expression_keys], np.int32),
+        topology=Mesh(template.vertices, template.face_offsets, template.face_indices),
+        landmarks=dict(zip(names, _similarity_apply(first["template_to_normalized"], points).tolist())),
+        units=units.pop(),
+        missing={s: [e for e in LEARNT_EXPRESSIONS if (s, e) not in results] for s in kept
+                 if any((s, e) not in results for e in LEARNT_EXPRESSIONS)})
+    return db, reports, failures
