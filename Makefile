@@ -72,6 +72,7 @@ evaluate: build
 bench: build
 	$(PYTHON) bench/bench_model.py --write-docs
 	$(BLENDER) -b --factory-startup --python-exit-code 1 --python bench/bench_blender.py -- --write-docs
+	$(PYTHON) bench/bench_registration.py --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so

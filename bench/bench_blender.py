@@ -91,7 +91,6 @@ def main():
         "| live strength-slider update, %d-vertex registered face (%.0f%% of it outside foreach_set) | %.2f ms "
         "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
-        "",
         "| writing the 7 expression keys, %d-vertex template-topology face | %.2f ms | 7 raw `foreach_set` | %.2f ms "
         "| %.2fx |" % (len(template_face.data.vertices), 1e3 * write_keys, 1e3 * raw_keys, write_keys / raw_keys),
         "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"

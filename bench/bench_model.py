@@ -141,6 +141,14 @@ How to read it:
   written straight into the output array. It has to read the K basis rows and the mean besides
   the face, i.e. K + 2 times the bytes that a copy of the output reads, so a ratio of about K + 2
   to a memory copy is the floor; the rest is the Python call (a few microseconds).
+
+Not measured yet: building a model from a 40-subject *scan* database end to end. At the
+registration speed below that is about 320 scans x 5-6 s (two scans at a time on 2 cores share
+the cores with the solver's own threads), roughly half an hour; a 3-subject scan database (24
+scans) took 2 min 25 s here.
+
+The sections below come from `bench/bench_blender.py` (inside Blender) and
+`bench/bench_registration.py`, run by the same `make bench`.
 """
 
 

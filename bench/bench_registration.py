@@ -1,0 +1,64 @@
+"""Registration speed: seconds per scan at ~100k and ~400k points (one midpoint subdivision of a
+simulated range scan), and how the time grows. Appends a section to docs/benchmarks.md with --write-docs."""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(REPO, "addon"))
+from hyojo import native  # noqa: E402
+from hyojo.core.meshio import read_mesh  # noqa: E402
+from hyojo.core.registration import read_landmarks  # noqa: E402
+
+
+def subdivide(v, f):
+    """Each triangle into four through its edge midpoints (the surface is unchanged)."""
+    e = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+    unique, inverse = np.unique(e, axis=0, return_inverse=True)
+    mid = inverse.reshape(3, -1).T + len(v)
+    v2 = np.vstack([v, (v[unique[:, 0]] + v[unique[:, 1]]) / 2])
+    a, b, c = f.T
+    ab, bc, ca = mid.T
+    return v2, np.vstack([np.c_[a, ab, ca], np.c_[ab, b, bc], np.c_[ca, bc, c], np.c_[ab, bc, ca]])
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run(["/usr/bin/python3", os.path.join(REPO, "..", "shared", "tools", "make_face_db.py"), "--out", tmp,
+                        "--subjects", "1", "--kind", "scan"], check=True, capture_output=True)
+        template = read_mesh(os.path.join(tmp, "template.obj"))
+        tnames, tpoints, tunits = read_landmarks(os.path.join(tmp, "template.landmarks.json"))
+        scan = read_mesh(os.path.join(tmp, "s000", "smile_open.obj"))
+        names, points, units = read_landmarks(os.path.join(tmp, "s000", "smile_open.landmarks.json"))
+    v, f = scan.vertices.astype(np.float64), scan.face_indices.reshape(-1, 3)
+    rows = []
+    for level in range(2):
+        if level:
+            v, f = subdivide(v, f)
+        offsets = np.arange(0, 3 * len(f) + 1, 3, dtype=np.int32)
+        t = time.perf_counter()
+        native.load().register_scan(template.vertices, template.face_offsets, template.face_indices, tnames, tpoints,
+                                    v.astype(np.float32), offsets, f.astype(np.int32).ravel(), None, names, points,
+                                    template_units=tunits, scan_units=units)
+        rows.append((len(v), time.perf_counter() - t))
+    (n1, t1), (n2, t2) = rows
+    growth = np.log(t2 / t1) / np.log(n2 / n1)
+    lines = ["| registration of one scan onto the %d-vertex template | %d points: %.2f s | %d points: %.2f s | "
+             "%.2fx time for %.1fx points (exponent %.2f) |" % (template.vertex_count, n1, t1, n2, t2, t2 / t1, n2 / n1, growth)]
+    print("\n".join(lines))
+    if "--write-docs" in sys.argv:
+        path = os.path.join(REPO, "docs", "benchmarks.md")
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+        begin, end = "<!-- registration bench -->", "<!-- /registration bench -->"
+        section = "\n".join([begin, "| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines + [end])
+        text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(text)
+
+
+main()
