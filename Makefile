@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-python test-blender demo demo-ict evaluate bench clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench clean
 
 all: build
 
@@ -29,16 +29,16 @@ install-addon: addon
 
 # Every test; the output ends with pytest's summary line. A failure anywhere fails the run.
 test: build
-	$(MAKE) --no-print-directory test-blender test-cpp test-python
+	$(MAKE) --no-print-directory test-blender test-cpp test-pytest
 
 test-cpp:
 	ctest --test-dir $(BUILD) --output-on-failure
 
-test-python:
+test-pytest:
 	$(PYTHON) -m pytest -q blender_tests
 
 test-blender:
-	$(BLENDER) -b --factory-startup --python-exit-code 1 --python blender_tests/run_in_blender.py -- -q blender_tests
+	$(BLENDER) -b --factory-startup --python-exit-code 1 -P blender_tests/run_in_blender.py -- -q blender_tests
 
 # The built-in sample database -> model -> a face not in it says the paper's ten words and smiles.
 demo: build
@@ -71,7 +71,7 @@ evaluate: build
 
 bench: build
 	$(PYTHON) bench/bench_model.py --write-docs
-	$(BLENDER) -b --factory-startup --python-exit-code 1 --python bench/bench_blender.py -- --write-docs
+	$(BLENDER) -b --factory-startup --python-exit-code 1 -P bench/bench_blender.py -- --write-docs
 	$(PYTHON) bench/bench_registration.py --write-docs
 
 clean:

@@ -5,7 +5,6 @@ Prints time per slider update, the share of it spent in foreach_set, and the rat
 foreach_set of the same array.
 """
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -14,8 +13,8 @@ import bmesh
 import bpy
 import numpy as np
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(REPO, "addon"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import REPO, best_of, make_face_db  # noqa: E402
 import hyojo  # noqa: E402
 import hyojo.api as api  # noqa: E402
 from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
@@ -23,19 +22,9 @@ from hyojo.core.database import load_database, read_landmarks_json  # noqa: E402
 from hyojo.core.model import build_model  # noqa: E402
 
 
-def best(function, repeats=30):
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t)
-    return min(times)
-
-
 def main():
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run(["/usr/bin/python3", os.path.join(REPO, "..", "shared", "tools", "make_face_db.py"),
-                        "--out", tmp, "--subjects", "12"], check=True, capture_output=True)
+        make_face_db(tmp, 12)
         db = load_database(tmp)
         landmarks, _ = read_landmarks_json(os.path.join(tmp, "s011", "neutral.landmarks.json"))
     model_path = os.path.join(tempfile.mkdtemp(), "m.hyojo")
@@ -66,8 +55,8 @@ def main():
 
     block = obj.data.shape_keys.key_blocks["a"]
     coords = shape_keys.basis_positions(obj).ravel().copy()
-    update = best(slider)
-    raw = best(lambda: block.data.foreach_set("co", coords))
+    update = best_of(slider, 30)
+    raw = best_of(lambda: block.data.foreach_set("co", coords), 30)
     # Writing the 7 expression keys on a template-topology face vs 7 raw foreach_set calls.
     template_face = bpy.data.objects.new("template_face", mesh_arrays.new_mesh(
         "template_face", db.expression_mesh("s011", "neutral"), db.topology.face_offsets, db.topology.face_indices))
@@ -75,8 +64,8 @@ def main():
     api.add_expression_shape_keys(template_face, model)
     blocks = [b for b in template_face.data.shape_keys.key_blocks][1:]
     flat = shape_keys.basis_positions(template_face).ravel().copy()
-    write_keys = best(lambda: api.add_expression_shape_keys(template_face, model), 10)
-    raw_keys = best(lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
+    write_keys = best_of(lambda: api.add_expression_shape_keys(template_face, model), 10)
+    raw_keys = best_of(lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
 
     # Keying 1,000 morae: 100 utterances of 10 morae each, planned timing, one Action per utterance.
     bpy.context.scene.render.fps = 24

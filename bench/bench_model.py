@@ -15,23 +15,12 @@ import time
 
 import numpy as np
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHARED = os.path.join(os.path.dirname(REPO), "shared")
-sys.path.insert(0, os.path.join(REPO, "addon"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import REPO, best_of, make_face_db  # noqa: E402
 
 from hyojo import native  # noqa: E402
 from hyojo.core.database import load_database  # noqa: E402
 from hyojo.core.model import build_model  # noqa: E402
-
-
-def best_of(function, repeats):
-    """Smallest wall time of `repeats` calls (the least disturbed run)."""
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def machine_line():
@@ -55,14 +44,9 @@ def main():
     ap.add_argument("--subjects", type=int, default=40)
     ap.add_argument("--write-docs", action="store_true", help="also write docs/benchmarks.md")
     args = ap.parse_args()
-    generator = os.path.join(SHARED, "tools", "make_face_db.py")
-    if not os.path.exists(generator):
-        sys.exit("bench: needs ../shared/tools/make_face_db.py")
-
     with tempfile.TemporaryDirectory() as tmp:
         sys.stderr.write("bench: making a %d-subject database...\n" % args.subjects)
-        subprocess.run(["/usr/bin/python3", generator, "--out", tmp, "--subjects", str(args.subjects)],
-                       check=True, capture_output=True)
+        make_face_db(tmp, args.subjects)
         t = time.perf_counter()
         db = load_database(tmp)
         load_seconds = time.perf_counter() - t

@@ -1,15 +1,14 @@
 """Registration speed: seconds per scan at ~100k and ~400k points (one midpoint subdivision of a
 simulated range scan), and how the time grows. Appends a section to docs/benchmarks.md with --write-docs."""
 import os
-import subprocess
 import sys
 import tempfile
 import time
 
 import numpy as np
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(REPO, "addon"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import REPO, make_face_db  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.registration import read_landmarks  # noqa: E402
@@ -28,8 +27,7 @@ def subdivide(v, f):
 
 def main():
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run(["/usr/bin/python3", os.path.join(REPO, "..", "shared", "tools", "make_face_db.py"), "--out", tmp,
-                        "--subjects", "1", "--kind", "scan"], check=True, capture_output=True)
+        make_face_db(tmp, 1, "--kind", "scan")
         template = read_mesh(os.path.join(tmp, "template.obj"))
         tnames, tpoints, tunits = read_landmarks(os.path.join(tmp, "template.landmarks.json"))
         scan = read_mesh(os.path.join(tmp, "s000", "smile_open.obj"))

@@ -12,6 +12,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "addon"))
+from hyojo.blender import mesh_arrays  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.model import Model  # noqa: E402
 
@@ -22,24 +23,7 @@ def add_face(name, vertices, mesh, offset_x, offset_z, colors=None):
     # Model frame: y up, z forward (out of the face) -> Blender: z up, -y forward.
     v = np.empty_like(vertices)
     v[:, 0], v[:, 1], v[:, 2] = vertices[:, 0] + offset_x, -vertices[:, 2], vertices[:, 1] + offset_z
-    me = bpy.data.meshes.new(name)
-    me.vertices.add(len(v))
-    me.vertices.foreach_set("co", v.ravel())
-    counts = np.diff(mesh.face_offsets)
-    me.loops.add(len(mesh.face_indices))
-    me.loops.foreach_set("vertex_index", mesh.face_indices)
-    me.polygons.add(len(counts))
-    me.polygons.foreach_set("loop_start", mesh.face_offsets[:-1])
-    me.polygons.foreach_set("loop_total", counts)
-    if colors is not None:
-        attribute = me.color_attributes.new("Col", "FLOAT_COLOR", "POINT")
-        rgba = np.ones((len(v), 4), np.float32)
-        rgba[:, :3] = colors
-        attribute.data.foreach_set("color", rgba.ravel())
-    me.update()
-    for p in me.polygons:
-        p.use_smooth = True
-    obj = bpy.data.objects.new(name, me)
+    obj = bpy.data.objects.new(name, mesh_arrays.new_mesh(name, v, mesh.face_offsets, mesh.face_indices, colors))
     bpy.context.scene.collection.objects.link(obj)
     return obj
 

@@ -1,0 +1,27 @@
+"""What the benchmarks share: best-of timing and databases made from ../shared's ICT corpus."""
+import os
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MAKE_FACE_DB = os.path.join(os.path.dirname(REPO), "shared", "tools", "make_face_db.py")
+sys.path.insert(0, os.path.join(REPO, "addon"))
+
+
+def best_of(function, repeats):
+    """Smallest wall time of `repeats` calls (the least disturbed run)."""
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def make_face_db(out, subjects, *extra):
+    if not os.path.exists(MAKE_FACE_DB):
+        sys.exit("bench: needs ../shared/tools/make_face_db.py")
+    subprocess.run(["/usr/bin/python3", MAKE_FACE_DB, "--out", str(out), "--subjects", str(subjects), *extra],
+                   check=True, capture_output=True)
+    return str(out)
