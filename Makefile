@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model clean
 
 all: build
 
@@ -73,6 +73,10 @@ bench: build
 	$(PYTHON) bench/bench_model.py --write-docs
 	$(BLENDER) -b --factory-startup --python-exit-code 1 -P bench/bench_blender.py -- --write-docs
 	$(PYTHON) bench/bench_registration.py --write-docs
+
+# End to end from 320 raw scans (about half an hour on 2 cores), kept out of `make bench`.
+bench-scan-model: build
+	$(PYTHON) bench/bench_scan_model.py --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so

@@ -36,10 +36,41 @@ def bpy_path(path):
     return bpy.path.abspath(path) if path.startswith("//") else path
 
 
-def build_model(db_dir, progress=None, **options):
-    """Build a model from a database folder (see hyojo.core.model.build_model for the options)."""
-    model, _db = build_model_from_folder(bpy_path(db_dir), progress=progress, **options)
-    return model
+def build_model(db_dir, progress=None, template=None, template_landmarks=None, skip_failed=False,
+                on_scan=None, **options):
+    """Build a model from a database folder (see hyojo.core.model.build_model for the options).
+    A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
+    the template first; `on_scan(subject, expression, error_or_None)` hears about every scan."""
+    from .core.model import build_model as build_from_database
+    from .core.progress import scaled
+    root = bpy_path(db_dir)
+    template, template_landmarks = _scan_template(root, template, template_landmarks)
+    if template is None:
+        model, _db = build_model_from_folder(root, progress=progress, **options)
+        return model
+    from .core.registration import register_database
+    db, reports, failures = register_database(root, template, template_landmarks,
+                                              progress=scaled(progress, 0.0, 0.9), skip_failed=skip_failed)
+    if on_scan:
+        for key in reports:
+            on_scan(key[0], key[1], None)
+        for key, error in failures.items():
+            on_scan(key[0], key[1], error)
+    return build_from_database(db, progress=scaled(progress, 0.9, 1.0), **options)
+
+
+def _scan_template(root, template, template_landmarks):
+    """The template to register raw scans with: given, or named by a scan database's manifest."""
+    import json
+    if template:
+        return bpy_path(template), bpy_path(template_landmarks) if template_landmarks else None
+    manifest = os.path.join(root, "manifest.json")
+    if os.path.exists(manifest):
+        with open(manifest, encoding="utf-8") as f:
+            data = json.load(f)
+        if data.get("kind") == "scan" and data.get("template"):
+            return (os.path.join(root, data["template"]["mesh"]), os.path.join(root, data["template"]["landmarks"]))
+    return None, None
 
 
 def landmarks_from_empties(obj):

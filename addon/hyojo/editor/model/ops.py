@@ -47,8 +47,18 @@ class HYOJO_OT_build_model(bpy.types.Operator):
             self.report({"ERROR"}, "Save the .blend first or give an absolute model file path")
             return {"CANCELLED"}
         progress = Progress(context, "Hyojo: building model")
+        rows = {row.name: row for row in s.database_rows}
+
+        def on_scan(subject, expression, error):
+            row = rows.get(subject)
+            if row is not None:
+                k = ALL_EXPRESSIONS.index(expression)
+                row.present = row.present[:k] + ("F" if error else "R") + row.present[k + 1:]
+
         try:
-            model = api.build_model(s.database_dir, progress=progress, method=s.method, components=s.components,
+            model = api.build_model(s.database_dir, progress=progress, template=s.template_mesh or None,
+                                    template_landmarks=s.template_landmarks or None, skip_failed=s.skip_failed,
+                                    on_scan=on_scan, method=s.method, components=s.components,
                                     variance=s.variance, C=s.svm_c, gamma=s.svm_gamma, delta=s.delta)
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
             model.save(path)

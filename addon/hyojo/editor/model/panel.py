@@ -6,6 +6,7 @@ from ..common import SidebarPanel
 from ...core.expressions import ALL_EXPRESSIONS
 from .property_group import settings
 
+FLAG_ICONS = {"0": "X", "1": "CHECKMARK", "R": "LINKED", "F": "ERROR"}  # missing, present, registered, failed
 MAX_ROWS = 8  # subjects listed in the sidebar; the rest are counted
 SHORT = {"neutral": "N", "a": "a", "i": "i", "u": "u", "e": "e", "o": "o", "smile_closed": "S", "smile_open": "O"}
 
@@ -22,6 +23,10 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
         row.operator("hyojo.scan_database", icon="VIEWZOOM")
         row.operator("hyojo.import_database", icon="IMPORT")
         layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
+        col = layout.column(align=True)
+        col.prop(s, "template_mesh")
+        col.prop(s, "template_landmarks")
+        col.prop(s, "skip_failed")
         if s.database_rows:
             split = layout.split(factor=0.3)
             split.label(text="")
@@ -33,7 +38,7 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
                 split.label(text=row.name)
                 icons = split.row(align=True)
                 for flag in row.present:
-                    icons.label(text="", icon="CHECKMARK" if flag == "1" else "X")
+                    icons.label(text="", icon=FLAG_ICONS.get(flag, "X"))
             if len(s.database_rows) > MAX_ROWS:
                 layout.label(text="... %d subjects in all" % len(s.database_rows))
 

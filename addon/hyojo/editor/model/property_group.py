@@ -5,7 +5,8 @@ from ...core.model import DEFAULT_VARIANCE
 
 
 class HyojoDatabaseRow(bpy.types.PropertyGroup):
-    # name: the subject id; present: one character per expression (see panel.py)
+    # name: the subject id; present: one character per expression: 0 missing, 1 present,
+    # R registered onto the template, F registration failed (see panel.py)
     present: bpy.props.StringProperty()
 
 
@@ -13,6 +14,12 @@ class HyojoSceneSettings(bpy.types.PropertyGroup):
     database_dir: bpy.props.StringProperty(name="Database", subtype="DIR_PATH",
                                            description="Folder with manifest.json or SUBJECT_EXPRESSION.obj|ply files")
     database_rows: bpy.props.CollectionProperty(type=HyojoDatabaseRow)
+    template_mesh: bpy.props.StringProperty(name="Template", subtype="FILE_PATH",
+                                            description="Raw scans are registered onto this mesh (empty: the scan "
+                                                        "database's own template, if its manifest names one)")
+    template_landmarks: bpy.props.StringProperty(name="Template Landmarks", subtype="FILE_PATH")
+    skip_failed: bpy.props.BoolProperty(name="Skip Failed Scans", default=False,
+                                        description="Build from the scans that registered instead of stopping")
     model_path: bpy.props.StringProperty(name="Model File", subtype="FILE_PATH", default="//face.hyojo",
                                          description="The .hyojo model; it is reloaded when the .blend opens")
     method: bpy.props.EnumProperty(name="Method", default="rbf", items=[
