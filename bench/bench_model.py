@@ -127,9 +127,9 @@ How to read it:
   to a memory copy is the floor; the rest is the Python call (a few microseconds).
 
 Not measured yet: building a model from a 40-subject *scan* database end to end. At the
-registration speed below that is about 320 scans x 5-6 s (two scans at a time on 2 cores share
-the cores with the solver's own threads), roughly half an hour; a 3-subject scan database (24
-scans) took 2 min 25 s here.
+registration speed below that is about 320 scans x 4.5-5 s (one at a time, each on both cores),
+roughly half an hour (`make bench-scan-model`; its result is appended below when it has been run);
+a 3-subject scan database (24 scans) took 2 min 25 s here.
 
 The sections below come from `bench/bench_blender.py` (inside Blender) and
 `bench/bench_registration.py`, run by the same `make bench`.

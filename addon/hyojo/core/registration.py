@@ -1,7 +1,7 @@
 """Raw scans to the template topology (the paper's normalisation and resampling), file level.
 
 `register_files` fits the template to one scan; `register_database` does every scan of a scan
-database (in parallel, progress per scan) and returns a Database in template topology, in the
+database (each scan on all cores, progress per scan) and returns a Database in template topology, in the
 paper's normalised frame (pupils on x, glabella at the origin, glabella-subnasale on -y), ready
 for build_model. The geometry work is native (native/core/src/registration/).
 """
@@ -49,9 +49,12 @@ def register_files(template, template_landmarks, scan_path, landmarks_path=None,
         raise HyojoError("%s: %s" % (scan_path, error)) from None
 
 
-def register_database(root, template_path, template_landmarks_path, jobs=2, progress=None, skip_failed=False):
+def register_database(root, template_path, template_landmarks_path, jobs=1, progress=None, skip_failed=False):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
-    failures). Without skip_failed, any failure raises HyojoError listing every failed scan."""
+    failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
+
+    One scan at a time by default: each registration already runs on all cores (OpenMP), and two
+    concurrent registrations crashed once in a 320-scan run (concurrent BLAS calls are suspect)."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
     subjects, files = scan_database_folder(root)
