@@ -126,10 +126,9 @@ How to read it:
   the face, i.e. K + 2 times the bytes that a copy of the output reads, so a ratio of about K + 2
   to a memory copy is the floor; the rest is the Python call (a few microseconds).
 
-Not measured yet: building a model from a 40-subject *scan* database end to end. At the
-registration speed below that is about 320 scans x 4.5-5 s (one at a time, each on both cores),
-roughly half an hour (`make bench-scan-model`; its result is appended below when it has been run);
-a 3-subject scan database (24 scans) took 2 min 25 s here.
+Building a model from a 40-subject *scan* database end to end (320 raw scans registered one at a
+time, each on both cores) takes about half an hour, so it is its own target, `make
+bench-scan-model`; its last result is the section at the end.
 
 The sections below come from `bench/bench_blender.py` (inside Blender) and
 `bench/bench_registration.py`, run by the same `make bench`.
