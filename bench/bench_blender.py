@@ -14,7 +14,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import REPO, best_of, make_face_db  # noqa: E402
+from bench_common import best_of, make_face_db, write_docs_section  # noqa: E402
 import hyojo  # noqa: E402
 import hyojo.api as api  # noqa: E402
 from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
@@ -89,14 +89,7 @@ def main():
     ]
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
-        path = os.path.join(REPO, "docs", "benchmarks.md")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-        begin, end = "<!-- blender bench -->", "<!-- /blender bench -->"
-        section = begin + "\n" + "\n".join(lines) + "\n" + end
-        text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(text)
+        write_docs_section("blender bench", lines)
 
 
 main()

@@ -25,3 +25,15 @@ def make_face_db(out, subjects, *extra):
     subprocess.run(["/usr/bin/python3", MAKE_FACE_DB, "--out", str(out), "--subjects", str(subjects), *extra],
                    check=True, capture_output=True)
     return str(out)
+
+
+def write_docs_section(name, lines):
+    """Replace (or append) the section between <!-- NAME --> markers in docs/benchmarks.md."""
+    path = os.path.join(REPO, "docs", "benchmarks.md")
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    begin, end = "<!-- %s -->" % name, "<!-- /%s -->" % name
+    section = "\n".join([begin] + list(lines) + [end])
+    text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(text)

@@ -8,7 +8,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import REPO, make_face_db  # noqa: E402
+from bench_common import make_face_db, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.registration import read_landmarks  # noqa: E402
@@ -49,14 +49,7 @@ def main():
              "%.2fx time for %.1fx points (exponent %.2f) |" % (template.vertex_count, n1, t1, n2, t2, t2 / t1, n2 / n1, growth)]
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
-        path = os.path.join(REPO, "docs", "benchmarks.md")
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-        begin, end = "<!-- registration bench -->", "<!-- /registration bench -->"
-        section = "\n".join([begin, "| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines + [end])
-        text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
-        with open(path, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        write_docs_section("registration bench", ["| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines)
 
 
 main()

@@ -7,7 +7,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import REPO, make_face_db  # noqa: E402
+from bench_common import make_face_db, write_docs_section  # noqa: E402
 from hyojo.core.model import build_model  # noqa: E402
 from hyojo.core.progress import ProgressLine  # noqa: E402
 from hyojo.core.registration import register_database  # noqa: E402
@@ -32,14 +32,7 @@ def main():
     print(line)
     print("(making the scans themselves: %.0f s)" % (t1 - t0))
     if "--write-docs" in sys.argv:
-        path = os.path.join(REPO, "docs", "benchmarks.md")
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-        begin, end = "<!-- scan model bench -->", "<!-- /scan model bench -->"
-        section = "\n".join([begin, "| Hyojo | total | registration | model | result |", "|---|---:|---:|---:|---|", line, end])
-        text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
-        with open(path, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        write_docs_section("scan model bench", ["| Hyojo | total | registration | model | result |", "|---|---:|---:|---:|---|", line])
 
 
 main()
