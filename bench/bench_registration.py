@@ -1,5 +1,6 @@
 """Registration speed: seconds per scan at ~100k and ~400k points (one midpoint subdivision of a
-simulated range scan), and how the time grows. Appends a section to docs/benchmarks.md with --write-docs."""
+simulated range scan), and how the time grows; and one scan tracked from the subject's registered
+neutral. Appends a section to docs/benchmarks.md with --write-docs."""
 import os
 import sys
 import tempfile
@@ -11,7 +12,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import make_face_db, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.registration import read_landmarks  # noqa: E402
+from hyojo.core.registration import read_landmarks, register_files, tracking_options  # noqa: E402
 
 
 def subdivide(v, f):
@@ -32,6 +33,12 @@ def main():
         tnames, tpoints, tunits = read_landmarks(os.path.join(tmp, "template.landmarks.json"))
         scan = read_mesh(os.path.join(tmp, "s000", "smile_open.obj"))
         names, points, units = read_landmarks(os.path.join(tmp, "s000", "smile_open.landmarks.json"))
+        template_landmarks = (tnames, tpoints, tunits)
+        neutral = register_files(template, template_landmarks, os.path.join(tmp, "s000", "neutral.obj"))
+        path = os.path.join(tmp, "s000", "smile_open.obj")
+        t = time.perf_counter()
+        register_files(template, template_landmarks, path, **tracking_options(neutral, path))
+        tracked_seconds = time.perf_counter() - t
     v, f = scan.vertices.astype(np.float64), scan.face_indices.reshape(-1, 3)
     rows = []
     for level in range(2):
@@ -46,7 +53,9 @@ def main():
     (n1, t1), (n2, t2) = rows
     growth = np.log(t2 / t1) / np.log(n2 / n1)
     lines = ["| registration of one scan onto the %d-vertex template | %d points: %.2f s | %d points: %.2f s | "
-             "%.2fx time for %.1fx points (exponent %.2f) |" % (template.vertex_count, n1, t1, n2, t2, t2 / t1, n2 / n1, growth)]
+             "%.2fx time for %.1fx points (exponent %.2f) |" % (template.vertex_count, n1, t1, n2, t2, t2 / t1, n2 / n1, growth),
+             "| the same scan tracked from the subject's registered neutral (rigid alignment, surface warp, ICP; with reading the file) | "
+             "%d points: %.2f s | - | %.2fx the independent registration |" % (n1, tracked_seconds, tracked_seconds / t1)]
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
         write_docs_section("registration bench", ["| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines)

@@ -54,11 +54,19 @@ def cmd_build_model(args):
 
 def cmd_register(args):
     from .core.meshio import read_mesh, write_mesh
-    from .core.registration import read_landmarks, register_files
+    from .core.registration import read_landmarks, register_files, register_tracked
     template = read_mesh(args.template)
-    result = register_files(template, read_landmarks(args.template_landmarks), args.scan, args.landmarks,
-                            progress=ProgressLine("register"))
-    vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
+    template_landmarks = read_landmarks(args.template_landmarks)
+    if args.neutral_scan:
+        result, _neutral = register_tracked(template, template_landmarks, args.scan, args.landmarks, args.neutral_scan,
+                                            args.neutral_landmarks, progress=ProgressLine("register"))
+        vertices = result["vertices"] if args.frame == "scan" else result["vertices_in_neutral_frame"]
+    else:
+        if args.neutral_landmarks:
+            raise HyojoError("--neutral-landmarks goes with --neutral-scan")
+        result = register_files(template, template_landmarks, args.scan, args.landmarks,
+                                progress=ProgressLine("register"))
+        vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
     write_mesh(args.out, vertices, template.face_offsets, template.face_indices, result["colors"])
     report = dict(result["report"], frame=args.frame, out=os.path.abspath(args.out))
     if args.report:
@@ -290,7 +298,12 @@ def make_parser():
     rg.add_argument("--scan", required=True, help="OBJ/PLY scan (triangulated)")
     rg.add_argument("--landmarks", help="its landmarks (default: SCAN.landmarks.json)")
     rg.add_argument("--out", required=True)
-    rg.add_argument("--frame", choices=("scan", "normalized"), default="scan")
+    rg.add_argument("--frame", choices=("scan", "normalized"), default="scan",
+                    help="scan: the scan file's own frame; normalized: the paper's landmark frame (with "
+                         "--neutral-scan, the neutral's)")
+    rg.add_argument("--neutral-scan", help="the same subject's neutral scan: registered first, and this scan is "
+                                           "tracked from it (steadier expression motion)")
+    rg.add_argument("--neutral-landmarks", help="its landmarks (default: NEUTRAL.landmarks.json)")
     rg.add_argument("--report", help="write the residual report as JSON")
     rg.set_defaults(run=cmd_register)
 

@@ -45,3 +45,27 @@ def test_failed_scans_are_listed_and_no_model_written(scan_db, tmp_path, capsys)
                      str(db / "template.landmarks.json"), "--out", str(out), "--quiet"]) == 2
     message = capsys.readouterr().err
     assert "s000/u" in message and "landmarks" in message and not out.exists()
+
+
+def test_register_tracked_from_the_neutral(scan_db, tmp_path):
+    out, report = tmp_path / "a.obj", tmp_path / "a.json"
+    args = ["register", "--template", os.path.join(scan_db, "template.obj"), "--template-landmarks",
+            os.path.join(scan_db, "template.landmarks.json"), "--scan", os.path.join(scan_db, "s000", "a.obj"),
+            "--neutral-scan", os.path.join(scan_db, "s000", "neutral.obj"), "--out", str(out), "--report", str(report)]
+    assert cli.main(args) == 0
+    truth = np.load(os.path.join(scan_db, "s000", "a.truth.npz"), allow_pickle=False)["truth_vertices"]
+    error = np.linalg.norm(read_mesh(out).vertices[:9409] - truth[:9409], axis=1) * 10
+    assert np.median(error) < 2.0, np.median(error)
+    assert json.loads(report.read_text())["mean_distance_mm"] < 0.2
+    # In the neutral's landmark frame the forehead, which does not move for "a", stays on the neutral's.
+    neutral_out = tmp_path / "n.obj"
+    assert cli.main(["register", "--template", os.path.join(scan_db, "template.obj"), "--template-landmarks",
+                     os.path.join(scan_db, "template.landmarks.json"), "--scan",
+                     os.path.join(scan_db, "s000", "neutral.obj"), "--out", str(neutral_out), "--frame",
+                     "normalized"]) == 0
+    assert cli.main(args[:-4] + ["--out", str(out), "--frame", "normalized"]) == 0
+    template = read_mesh(os.path.join(scan_db, "template.obj")).vertices
+    forehead = np.nonzero((template[:9409, 1] > template[:9409, 1].max() - 6.0))[0]
+    moved = np.linalg.norm(read_mesh(out).vertices[forehead] - read_mesh(neutral_out).vertices[forehead], axis=1) * 10
+    assert np.median(moved) < 0.5, np.median(moved)
+    assert cli.main(args[:-4] + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 2

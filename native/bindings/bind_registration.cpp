@@ -89,9 +89,9 @@ void bind_registration(py::module_& m) {
          const py::object& scol, const std::vector<std::string>& sln, const CArray<float>& slp,
          const std::string& template_units, const std::string& scan_units, std::vector<double> stiffness,
          std::vector<double> landmark_weight, std::vector<double> max_distance_mm, int iterations_per_stage,
-         double max_normal_angle_deg, double translation_weight, bool coarse_tps, double tps_regularization_mm,
+         double max_normal_angle_deg, double translation_weight, bool coarse_tps, bool surface_warp, double tps_regularization_mm,
          double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool point_to_plane,
-         const py::object& initial_vertices, const py::object& progress) {
+         const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, const py::object& progress) {
         Mesh tmesh = mesh_from(tv, tfo, tfi, "template");
         Mesh smesh = mesh_from(sv, sfo, sfi, "scan");
         if (!scol.is_none()) smesh.colors = view_rows(scol.cast<CArray<float>>(), 3, "scan: colors");
@@ -107,6 +107,7 @@ void bind_registration(py::module_& m) {
         o.nicp.max_normal_angle_deg = max_normal_angle_deg;
         o.nicp.translation_weight = translation_weight;
         o.coarse_tps = coarse_tps;
+        o.surface_warp = surface_warp;
         o.tps_regularization_mm = tps_regularization_mm;
         o.scale_to_ipd = scale_to_ipd;
         o.ignore_landmarks = std::move(ignore_landmarks);
@@ -115,6 +116,9 @@ void bind_registration(py::module_& m) {
         o.nicp.point_to_plane = point_to_plane;
         if (!initial_vertices.is_none())
           o.initial_vertices = view_rows(initial_vertices.cast<CArray<float>>(), 3, "initial_vertices");
+        o.align_initial = align_initial;
+        o.track_decay_hops = track_decay_hops;
+        o.track_landmark_noise_mm = track_landmark_noise_mm;
         ProgressFn fn;
         if (!progress.is_none()) {
           py::function f = progress.cast<py::function>();
@@ -139,6 +143,7 @@ void bind_registration(py::module_& m) {
         out["matched"] = mk;
         out["scan_to_normalized"] = similarity_dict(r.scan_to_normalized);
         out["template_to_normalized"] = similarity_dict(r.template_to_normalized);
+        out["initial_alignment"] = similarity_dict(r.initial_alignment);
         const auto& rep = r.report;
         py::dict d;
         d["mean_distance_mm"] = rep.mean_distance_mm;
@@ -164,11 +169,14 @@ void bind_registration(py::module_& m) {
       py::arg("iterations_per_stage") = NicpOptions{}.iterations_per_stage,
       py::arg("max_normal_angle_deg") = NicpOptions{}.max_normal_angle_deg,
       py::arg("translation_weight") = NicpOptions{}.translation_weight, py::arg("coarse_tps") = true,
+      py::arg("surface_warp") = RegistrationOptions{}.surface_warp,
       py::arg("tps_regularization_mm") = RegistrationOptions{}.tps_regularization_mm, py::arg("scale_to_ipd") = 0.0,
       py::arg("ignore_landmarks") = std::vector<std::string>{}, py::arg("data_vertex_count") = -1,
       py::arg("direct_solver") = NicpOptions{}.direct_solver,
       py::arg("point_to_plane") = NicpOptions{}.point_to_plane, py::arg("initial_vertices") = py::none(),
-      py::arg("progress") = py::none(),
+      py::arg("align_initial") = RegistrationOptions{}.align_initial,
+      py::arg("track_decay_hops") = RegistrationOptions{}.track_decay_hops, 
+      py::arg("track_landmark_noise_mm") = RegistrationOptions{}.track_landmark_noise_mm, py::arg("progress") = py::none(),
       "Register the template to a scan (landmark frame, thin-plate spline, non-rigid ICP). Returns dict "
       "vertices (scan frame), vertices_normalized, colors (or None), matched (bool), scan_to_normalized, "
       "template_to_normalized, report (distances in mm). initial_vertices (N,3): start shape in the scan's "

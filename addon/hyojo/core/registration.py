@@ -1,13 +1,11 @@
 """Raw scans to the template topology (the paper's normalisation and resampling), file level.
 
 `register_files` fits the template to one scan; `register_database` does every scan of a scan
-database (each scan on all cores, progress per scan) and returns a Database in template topology, in the
+database (each subject's neutral, then its other scans tracked from it; progress per scan) and returns a Database in template topology, in the
 paper's normalised frame (pupils on x, glabella at the origin, glabella-subnasale on -y), ready
 for build_model. The geometry work is native (native/core/src/registration/).
 """
 import os
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 
 from .. import native
@@ -49,33 +47,97 @@ def register_files(template, template_landmarks, scan_path, landmarks_path=None,
         raise HyojoError("%s: %s" % (scan_path, error)) from None
 
 
-def register_database(root, template_path, template_landmarks_path, jobs=1, progress=None, skip_failed=False):
+def _inverse_apply(sim, points):
+    r, t, s = np.asarray(sim["R"], float), np.asarray(sim["t"], float), float(sim["s"])
+    return ((np.asarray(points, float) - t) @ r / s).astype(np.float32)
+
+
+_MM_PER_UNIT = {"mm": 1.0, "cm": 10.0}
+
+
+def _units_of(scan_path):
+    """Units the scan's landmarks file declares ("" when it does not say or cannot be read)."""
+    path = landmarks_file_for(os.fspath(scan_path))
+    try:
+        return read_landmarks(path)[2] if path else ""
+    except HyojoError:
+        return ""  # register_files reports it with the scan's name
+
+
+def tracking_options(neutral_result, scan_path):
+    """register_files options that start a scan of the same subject from its registered neutral."""
+    start = neutral_result["vertices_normalized"]
+    unit_from, unit_to = neutral_result["report"]["scan_units"], _units_of(scan_path)
+    if unit_from in _MM_PER_UNIT and unit_to in _MM_PER_UNIT:
+        start = start * np.float32(_MM_PER_UNIT[unit_from] / _MM_PER_UNIT[unit_to])
+    return {"initial_vertices": np.ascontiguousarray(start, np.float32)}
+
+
+def in_start_frame(result):
+    """A tracked result's vertices in its start shape's frame (the neutral's normalised frame)."""
+    return _inverse_apply(result["initial_alignment"], result["vertices_normalized"])
+
+
+def register_tracked(template, template_landmarks, scan_path, landmarks_path, neutral_path, neutral_landmarks_path=None,
+                     progress=None):
+    """Register the subject's neutral scan, then `scan_path` starting from it. Returns (result,
+    neutral result); result["vertices_in_neutral_frame"] is the scan in the neutral's normalised frame."""
+    from .progress import scaled
+    neutral = register_files(template, template_landmarks, neutral_path, neutral_landmarks_path,
+                             progress=scaled(progress, 0.0, 0.5))
+    result = register_files(template, template_landmarks, scan_path, landmarks_path, progress=scaled(progress, 0.5, 1.0),
+                            **tracking_options(neutral, scan_path))
+    result["vertices_in_neutral_frame"] = in_start_frame(result)
+    return result, neutral
+
+
+def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
     failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
 
-    One scan at a time by default: each registration already runs on all cores (OpenMP), and two
-    concurrent registrations crashed once in a 320-scan run (concurrent BLAS calls are suspect)."""
+    Each subject's neutral is registered first; with `track` (default) the subject's other scans
+    start from it: rigidly re-posed on the scan, warped only where the landmarks clearly moved,
+    then fitted. Their results are put in the neutral's frame, so an expression's displacement
+    carries neither the landmark frame's noise nor the neutral's sliding on the template.
+    One scan at a time: each registration already runs on all cores (OpenMP)."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
     subjects, files = scan_database_folder(root)
     keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
-    results, failures, reports = {}, {}, {}
-
-    def one(key):
-        try:
-            return key, register_files(template, template_landmarks, files[key]), None
-        except HyojoError as error:
-            return key, None, str(error)
-
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for k, (key, result, error) in enumerate(pool.map(one, keys)):
+    results, failures, reports, in_neutral_frame = {}, {}, {}, {}
+    done = 0
+    for subject in subjects:
+        neutral = None
+        for expression in ALL_EXPRESSIONS:  # neutral comes first
+            key = (subject, expression)
+            if key not in files:
+                continue
+            options = {}
+            if track and expression != "neutral" and neutral is not None:
+                options = tracking_options(neutral, files[key])
+            error = None
+            if track and expression != "neutral" and neutral is None and (subject, "neutral") in failures:
+                error = "not registered: the neutral scan of %s failed" % subject
+            else:
+                try:
+                    result = register_files(template, template_landmarks, files[key], **options)
+                except HyojoError as exc:
+                    error = str(exc)
             if error:
                 failures[key] = error
             else:
                 results[key] = result
                 reports[key] = result["report"]
+                if expression == "neutral":
+                    neutral = result
+                    in_neutral_frame[key] = result["vertices_normalized"]
+                elif options:
+                    in_neutral_frame[key] = in_start_frame(result)
+                else:
+                    in_neutral_frame[key] = result["vertices_normalized"]
+            done += 1
             if progress:
-                progress((k + 1) / len(keys), "%s %s %s" % (key[0], key[1], "failed" if error else
+                progress(done / len(keys), "%s %s %s" % (subject, expression, "failed" if error else
                          "%.2f mm" % result["report"]["mean_distance_mm"]))
     if failures and not skip_failed:
         raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
@@ -92,7 +154,7 @@ def register_database(root, template_path, template_landmarks_path, jobs=1, prog
     db = Database(
         root=os.fspath(root), subjects=kept,
         neutrals=np.stack([results[(s, "neutral")]["vertices_normalized"] for s in kept]),
-        expressions=np.stack([results[k]["vertices_normalized"] for k in expression_keys]),
+        expressions=np.stack([in_neutral_frame[k] for k in expression_keys]),
         subject_of=np.array([kept.index(s) for s, _ in expression_keys], np.int32),
         expression_of=np.array([LEARNT_EXPRESSIONS.index(e) for _, e in expression_keys], np.int32),
         topology=Mesh(template.vertices, template.face_offsets, template.face_indices),

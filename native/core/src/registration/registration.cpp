@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "hyojo/error.hpp"
+#include "hyojo/registration/surface_warp.hpp"
 
 namespace hyojo::registration {
 
@@ -226,6 +227,59 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// Robust point-to-plane rigid ICP of P onto the scan (lengths in cm): Tukey weights on the normal
+// residual with a shrinking cut-off, so the parts of the face that moved do not pull the pose.
+Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>& tris, const ScanSurface& scan,
+                       int data_n) {
+  Similarity total;
+  RowMatrixXd Q = P;
+  const Eigen::RowVector3d centre = P.topRows(data_n).colwise().mean();
+  const int n = static_cast<int>(P.rows());
+  const int iterations = 30;
+  for (int it = 0; it < iterations; ++it) {
+    const double cut = 0.5 - 0.35 * it / (iterations - 1.0);  // 5 mm -> 1.5 mm
+    const RowMatrixXd N = vertex_normals(Q, tris);
+    const double flip = N.col(2).sum() < -0.1 * N.col(2).cwiseAbs().sum() ? -1.0 : 1.0;
+    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+#pragma omp parallel
+    {
+      Eigen::Matrix<double, 6, 6> Al = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> bl = Eigen::Matrix<double, 6, 1>::Zero();
+#pragma omp for schedule(dynamic, 256) nowait
+      for (int i = 0; i < std::min(n, data_n); ++i) {
+        const Eigen::Vector3d p = Q.row(i).transpose();
+        const ScanSurface::Hit h = scan.closest(p);
+        if (h.triangle < 0 || h.border) continue;
+        if (flip * N.row(i).dot(h.normal.transpose()) < 0.5) continue;
+        const double r = h.normal.dot(p - h.point);
+        if (std::abs(r) >= cut) continue;
+        const double u = 1.0 - (r / cut) * (r / cut), w = u * u;
+        Eigen::Matrix<double, 6, 1> J;
+        J << (p - centre.transpose()).cross(h.normal), h.normal;
+        Al += w * J * J.transpose();
+        bl -= w * r * J;
+      }
+#pragma omp critical
+      {
+        A += Al;
+        b += bl;
+      }
+    }
+    if (A.trace() <= 0) break;
+    const Eigen::Matrix<double, 6, 1> x = A.ldlt().solve(b);
+    if (!x.allFinite()) break;
+    const double angle = x.head<3>().norm();
+    Similarity step;
+    if (angle > 0) step.R = Eigen::AngleAxisd(angle, x.head<3>() / angle).toRotationMatrix();
+    step.t = centre.transpose() - step.R * centre.transpose() + x.tail<3>();
+    Q = step.apply_rows(Q);
+    total = total.then(step);
+    if (angle < 1e-6 && x.tail<3>().norm() < 1e-5) break;
+  }
+  return total;
+}
+
 }  // namespace
 
 NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& template_topology,
@@ -434,8 +488,18 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
                   std::to_string(tmesh.vertex_count()) + " vertices");
     check_finite(opt.initial_vertices, "initial_vertices");
   }
-  const RowMatrixXd TV = has_initial ? RowMatrixXd(opt.initial_vertices.cast<double>() * c) : TV0;
+  RowMatrixXd TV = has_initial ? RowMatrixXd(opt.initial_vertices.cast<double>() * c) : TV0;
   const RowMatrixXd SV = Ts.apply_rows(smesh.vertices.cast<double>());
+  if (has_initial && opt.align_initial) {
+    report(progress, 0.01, "rigid alignment");
+    const ScanSurface surface(SV, smesh, "scan");
+    const int data_n = opt.data_vertex_count < 0 ? static_cast<int>(TV.rows())
+                                                 : std::min(static_cast<int>(TV.rows()), opt.data_vertex_count);
+    const Similarity a = rigid_align(TV, triangles_of(tmesh, tmesh.vertex_count(), "template"), surface, data_n);
+    TV = a.apply_rows(TV);
+    res.initial_alignment = a;
+    res.initial_alignment.t /= c;  // internal centimetres -> the scan's normalised units
+  }
 
   // Landmarks named in both files.
   std::vector<int> ti, si;
@@ -461,11 +525,22 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   }
   report(progress, 0.02, "coarse warp");
   RowMatrixXd warped = TV, warped_lm = tl;
-  if (opt.coarse_tps) {
+  // A start shape already has the subject's form: only the surface warp moves it (fading).
+  if (opt.coarse_tps && !has_initial) {
     // Landmarks defined as the same template point (subnasale is lm33) would make the spline singular.
+    // Landmarks close together on the template that the scan pulls far apart (inner lips of a
+    // closed template on an open mouth) would fold space around them; with the surface warp on,
+    // they are left to it.
+    std::vector<bool> conflict(tl.rows(), false);
+    if (opt.surface_warp)
+      for (Eigen::Index k = 0; k < tl.rows(); ++k)
+        for (Eigen::Index j = k + 1; j < tl.rows(); ++j) {
+          const double dt = (tl.row(j) - tl.row(k)).norm(), ds = (sl.row(j) - sl.row(k)).norm();
+          if (dt < 1.0 && dt > 1e-6 && ds > 3.0 * dt + 0.3) conflict[j] = conflict[k] = true;  // cm
+        }
     std::vector<Eigen::Index> keep;
     for (Eigen::Index k = 0; k < tl.rows(); ++k) {
-      bool dup = false;
+      bool dup = conflict[k];
       for (Eigen::Index j : keep) dup = dup || (tl.row(j) - tl.row(k)).norm() < 1e-6;
       if (!dup) keep.push_back(k);
     }
@@ -478,9 +553,29 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     warped = tps.apply(TV);
     warped_lm = tps.apply(tl);
   }
+  std::vector<bool> moved;  // landmarks whose offset is more than noise (tracking)
+  if (opt.surface_warp) {
+    RowMatrixXd residual = sl - warped_lm;
+    moved.assign(ti.size(), true);
+    if (has_initial)
+      for (Eigen::Index k = 0; k < residual.rows(); ++k) {
+        const double len = residual.row(k).norm(), noise = opt.track_landmark_noise_mm / 10.0;
+        residual.row(k) *= len > noise ? 1.0 - (noise * noise) / (len * len) : 0.0;  // garrote
+        moved[k] = len > noise;
+      }
+    const RowMatrixXd correction = biharmonic_interpolate(tmesh, tmesh.vertex_count(), anchor_vertex, residual,
+                                                          has_initial ? opt.track_decay_hops : 0.0);
+    warped += correction;
+    for (size_t k = 0; k < ti.size(); ++k) warped_lm.row(k) += correction.row(anchor_vertex[k]);
+  }
   std::vector<NicpAnchor> anchors;
   for (size_t k = 0; k < ti.size(); ++k)
     anchors.push_back({anchor_vertex[k], warped_lm.row(k).transpose(), sl.row(k).transpose()});
+  // Tracking: a landmark that did not clearly move holds the warped shape instead of its noisy
+  // position; one that moved pulls to where it was marked (the warp shortened its offset).
+  if (has_initial && opt.surface_warp)
+    for (size_t k = 0; k < ti.size(); ++k)
+      if (!moved[k]) anchors[k].target = warped_lm.row(k).transpose();
   const ProgressFn sub = progress ? ProgressFn([&](double f, const std::string& w) { progress(0.05 + 0.9 * f, w); })
                                   : ProgressFn();
   const NicpResult nr = nonrigid_icp(warped, tmesh, SV, smesh, anchors, opt.nicp, 10.0, opt.data_vertex_count, sub);

@@ -35,6 +35,9 @@ struct RegistrationOptions {
   NicpOptions nicp;
   bool coarse_tps = true;
   double tps_regularization_mm = 0.5;
+  // After the spatial spline, what it leaves at the landmarks is spread over the template's
+  // surface (biharmonic), so closed template lips can follow an open mouth.
+  bool surface_warp = true;
   double scale_to_ipd = 0;                  // > 0: the normalised frame scales the pupils this far apart
   std::string template_units, scan_units;   // "cm" / "mm"; empty: the landmarks' (declared or detected)
   std::vector<std::string> ignore_landmarks;  // names left out of the warp and the landmark term
@@ -45,6 +48,16 @@ struct RegistrationOptions {
   // stiffness then keeps the result close to it); each template landmark follows its nearest
   // template vertex. Empty: start from the template.
   RowMatrixX3f initial_vertices;
+  // With a start shape (tracking an expression from the neutral): refine its pose on the scan by
+  // robust rigid ICP first (parts that moved get no weight), then warp it with the surface warp
+  // alone, fading this many template edges away from the landmarks (a spatial spline would drag
+  // the neck along with an opening jaw).
+  bool align_initial = true;
+  double track_decay_hops = 12;
+  // While tracking, landmark offsets shorter than this are taken as landmark noise: each offset
+  // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
+  // stay nearly whole) before it warps the shape or pulls as a landmark.
+  double track_landmark_noise_mm = 3;
 };
 
 struct RegistrationReport {
@@ -62,6 +75,9 @@ struct RegistrationResult {
   RowMatrixX3f colors;               // sampled from the scan (0 rows when it has none)
   std::vector<std::uint8_t> matched; // 1 where the last data term used the vertex
   Similarity scan_to_normalized, template_to_normalized;
+  // The rigid motion given to the start shape (normalised frame, scan units; identity without one):
+  // its inverse puts the result in the start shape's frame, e.g. the subject's neutral.
+  Similarity initial_alignment;
   RegistrationReport report;
 };
 
