@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy clean
 
 all: build
 
@@ -77,6 +77,10 @@ bench: build
 # End to end from 320 raw scans (about half an hour on 2 cores), kept out of `make bench`.
 bench-scan-model: build
 	$(PYTHON) bench/bench_scan_model.py --write-docs
+
+# Registration against the ground truth and the models it gives (12 subjects, about 20 minutes).
+bench-registration-accuracy: build
+	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so

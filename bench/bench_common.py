@@ -27,13 +27,16 @@ def make_face_db(out, subjects, *extra):
     return str(out)
 
 
-def write_docs_section(name, lines):
-    """Replace (or append) the section between <!-- NAME --> markers in docs/benchmarks.md."""
-    path = os.path.join(REPO, "docs", "benchmarks.md")
+def write_docs_section(name, lines, doc="benchmarks.md"):
+    """Replace (or append) the section between <!-- NAME --> markers in docs/DOC."""
+    from hyojo.core.atomic import write_text_atomically
+    path = os.path.join(REPO, "docs", doc)
     with open(path, encoding="utf-8") as fh:
         text = fh.read()
     begin, end = "<!-- %s -->" % name, "<!-- /%s -->" % name
     section = "\n".join([begin] + list(lines) + [end])
-    text = text.split(begin)[0].rstrip() + "\n\n" + section + "\n" + (text.split(end)[1] if end in text else "")
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(text)
+    if begin in text and end in text:
+        text = text.split(begin)[0] + section + text.split(end, 1)[1]
+    else:
+        text = text.rstrip() + "\n\n" + section + "\n"
+    write_text_atomically(path, text)

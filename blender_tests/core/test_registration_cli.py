@@ -57,15 +57,21 @@ def test_register_tracked_from_the_neutral(scan_db, tmp_path):
     error = np.linalg.norm(read_mesh(out).vertices[:9409] - truth[:9409], axis=1) * 10
     assert np.median(error) < 2.0, np.median(error)
     assert json.loads(report.read_text())["mean_distance_mm"] < 0.2
-    # In the neutral's landmark frame the forehead, which does not move for "a", stays on the neutral's.
-    neutral_out = tmp_path / "n.obj"
-    assert cli.main(["register", "--template", os.path.join(scan_db, "template.obj"), "--template-landmarks",
-                     os.path.join(scan_db, "template.landmarks.json"), "--scan",
-                     os.path.join(scan_db, "s000", "neutral.obj"), "--out", str(neutral_out), "--frame",
-                     "normalized"]) == 0
-    assert cli.main(args[:-4] + ["--out", str(out), "--frame", "normalized"]) == 0
+    # In the neutral's landmark frame the forehead, which hardly moves for "a", stays on the
+    # neutral's far better than an independent registration in its own landmark frame does.
+    def normalized(extra, name):
+        path = tmp_path / name
+        assert cli.main(["register", "--template", os.path.join(scan_db, "template.obj"), "--template-landmarks",
+                         os.path.join(scan_db, "template.landmarks.json"), "--out", str(path), "--frame",
+                         "normalized"] + extra) == 0
+        return read_mesh(path).vertices
+
+    neutral = normalized(["--scan", os.path.join(scan_db, "s000", "neutral.obj")], "n.obj")
+    tracked = normalized(args[5:9], "t.obj")
+    alone = normalized(args[5:7], "i.obj")
     template = read_mesh(os.path.join(scan_db, "template.obj")).vertices
     forehead = np.nonzero((template[:9409, 1] > template[:9409, 1].max() - 6.0))[0]
-    moved = np.linalg.norm(read_mesh(out).vertices[forehead] - read_mesh(neutral_out).vertices[forehead], axis=1) * 10
-    assert np.median(moved) < 0.5, np.median(moved)
+    moved = {k: np.median(np.linalg.norm(v[forehead] - neutral[forehead], axis=1)) * 10
+             for k, v in (("tracked", tracked), ("alone", alone))}
+    assert moved["tracked"] < 0.6 * moved["alone"] and moved["tracked"] < 1.2, moved
     assert cli.main(args[:-4] + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 2

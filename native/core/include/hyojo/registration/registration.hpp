@@ -53,11 +53,11 @@ struct RegistrationOptions {
   // alone, fading this many template edges away from the landmarks (a spatial spline would drag
   // the neck along with an opening jaw).
   bool align_initial = true;
-  double track_decay_hops = 12;
+  double track_decay_hops = 20;
   // While tracking, landmark offsets shorter than this are taken as landmark noise: each offset
   // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
   // stay nearly whole) before it warps the shape or pulls as a landmark.
-  double track_landmark_noise_mm = 3;
+  double track_landmark_noise_mm = 1.5;
 };
 
 struct RegistrationReport {
