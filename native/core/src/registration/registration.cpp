@@ -38,22 +38,6 @@ std::vector<Eigen::Vector3i> triangles_of(const Mesh& m, int vertex_count, const
   return tris;
 }
 
-std::vector<std::pair<int, int>> edges_of(const Mesh& m) {
-  std::vector<std::pair<int, int>> edges;
-  for (int f = 0; f + 1 < static_cast<int>(m.face_offsets.size()); ++f) {
-    const int b = m.face_offsets[f], e = m.face_offsets[f + 1];
-    for (int k = b; k < e; ++k) {
-      int i = m.face_indices[k], j = m.face_indices[k + 1 < e ? k + 1 : b];
-      if (i == j) continue;
-      if (i > j) std::swap(i, j);
-      edges.emplace_back(i, j);
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
-}
-
 // Area-weighted vertex normals, oriented so that most of the surface faces +z (out of the face in
 // the normalised frame), which makes the test independent of the files' winding.
 RowMatrixXd vertex_normals(const Eigen::Ref<const RowMatrixXd>& V, const std::vector<Eigen::Vector3i>& tris) {
@@ -297,7 +281,7 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
       throw Error("registration: a landmark anchor is out of range or not finite");
   const int data_n = data_vertex_count < 0 ? n : std::min(n, data_vertex_count);
   const auto ttris = triangles_of(template_topology, n, "template");
-  const auto edges = edges_of(template_topology);
+  const auto edges = mesh_edges(template_topology, n);
   const ScanSurface scan(S, scan_topology, "scan");
   const double cm_per_unit = mm_per_unit / 10.0;
   const double gamma = o.translation_weight / cm_per_unit;

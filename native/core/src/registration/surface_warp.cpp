@@ -11,6 +11,22 @@
 
 namespace hyojo::registration {
 
+std::vector<std::pair<int, int>> mesh_edges(const Mesh& topology, int n) {
+  std::vector<std::pair<int, int>> edges;
+  const auto& off = topology.face_offsets;
+  const auto& idx = topology.face_indices;
+  for (size_t f = 0; f + 1 < off.size(); ++f)
+    for (int k = off[f]; k < off[f + 1]; ++k) {
+      int i = idx[k], j = idx[k + 1 < off[f + 1] ? k + 1 : off[f]];
+      if (i < 0 || j < 0 || i >= n || j >= n) throw Error("mesh edges: a face index is out of range");
+      if (i == j) continue;
+      edges.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
 RowMatrixXd biharmonic_interpolate(const Mesh& topology, int n, const std::vector<int>& vertices,
                                    const RowMatrixXd& values, double decay_hops) {
   if (static_cast<Eigen::Index>(vertices.size()) != values.rows() || values.cols() != 3)
@@ -18,19 +34,7 @@ RowMatrixXd biharmonic_interpolate(const Mesh& topology, int n, const std::vecto
   if (vertices.empty()) return RowMatrixXd::Zero(n, 3);
   for (int v : vertices)
     if (v < 0 || v >= n) throw Error("surface interpolation: vertex " + std::to_string(v) + " is out of range");
-  // Unique edges of the polygons.
-  std::vector<std::pair<int, int>> edges;
-  const auto& off = topology.face_offsets;
-  const auto& idx = topology.face_indices;
-  for (size_t f = 0; f + 1 < off.size(); ++f)
-    for (int k = off[f]; k < off[f + 1]; ++k) {
-      int i = idx[k], j = idx[k + 1 < off[f + 1] ? k + 1 : off[f]];
-      if (i < 0 || j < 0 || i >= n || j >= n) throw Error("surface interpolation: a face index is out of range");
-      if (i == j) continue;
-      edges.emplace_back(std::min(i, j), std::max(i, j));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const auto edges = mesh_edges(topology, n);
   std::vector<double> degree(n, 0.0);
   for (const auto& [i, j] : edges) degree[i] += 1, degree[j] += 1;
 
