@@ -1,14 +1,15 @@
 """Registration accuracy against make_face_db.py's ground truth, and what it costs the model.
 
 Makes a scan database and the mesh database of the same faces (same seed), registers every scan
-on its own and tracked from the subject's neutral, and measures over the face vertices the scan
+on its own, tracked from the subject's neutral, and tracked from a neutral registered with a shape
+prior (the first --prior-modes of ICT-FaceKit's identity modes), and measures over the face vertices the scan
 covers: the position error of each registered vertex, and the error of each expression's motion
 from the neutral. Then, leaving each subject out in turn, it builds models from the true meshes,
-from the independently registered scans and from the tracked ones, and compares their generation
+from the independently registered scans and from the tracked ones (each way), and compares their generation
 error on the held-out subject (vs its true expressions). With --write-docs it replaces the
 results section of docs/registration.md.
 
-/usr/bin/python3 bench/bench_registration_accuracy.py [--subjects 12] [--write-docs]
+/usr/bin/python3 bench/bench_registration_accuracy.py [--subjects 12] [--prior-modes 30] [--write-docs]
 """
 import argparse
 import json
@@ -28,10 +29,13 @@ from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.model import build_model  # noqa: E402
 from hyojo.core.registration import in_start_frame, read_landmarks, register_files, tracking_options  # noqa: E402
+from hyojo.core.shape_prior import read_shape_prior  # noqa: E402
 
 FACE_END = 9409       # the ICT face region (vertices 0..9408)
 COVERED_MM = 2.0      # a true vertex counts when a scan point is this close: the scan saw it
-MODES = ("independent", "tracked")
+MODES = ("independent", "tracked", "prior")   # prior: tracked from a neutral fitted with the shape prior
+ICT_MODEL = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), os.pardir, "shared", "corpus",
+                         "ict_face_model.npz")
 
 
 def face_frame(points, truth):
@@ -45,23 +49,30 @@ def covered(scan, truth):
     return d <= COVERED_MM
 
 
-def register_all(db, subjects, template, template_landmarks):
+def register_all(db, subjects, template, template_landmarks, prior):
     """Per-scan error rows and, per mode, the registered database stack in each neutral's frame."""
-    rows, stacks = [], {m: {"expressions": [], "subject_of": [], "expression_of": []} for m in MODES}
-    neutrals = []
-    count, done = len(subjects) * (1 + 2 * len(LEARNT_EXPRESSIONS)), 0
+    rows, stacks = [], {m: {"neutrals": [], "expressions": [], "subject_of": [], "expression_of": []} for m in MODES}
+    count, done = len(subjects) * (2 + len(MODES) * len(LEARNT_EXPRESSIONS)), 0
+
+    def position_row(result, truth, cov, s, x, mode, seconds):
+        e = np.linalg.norm(result["vertices"][:FACE_END] - truth["truth_vertices"][:FACE_END], axis=1)[cov] * 10.0
+        return dict(subject=s, expression=x, mode=mode, mean=float(e.mean()), p95=float(np.percentile(e, 95)),
+                    seconds=seconds)
+
     for i, s in enumerate(subjects):
         path = os.path.join(db, s, "neutral.obj")
         tn = np.load(path[:-4] + ".truth.npz", allow_pickle=False)
         cov_n = covered(read_mesh(path), tn)
-        t = time.perf_counter()
-        neutral = register_files(template, template_landmarks, path)
-        e = np.linalg.norm(neutral["vertices"][:FACE_END] - tn["truth_vertices"][:FACE_END], axis=1)[cov_n] * 10.0
-        rows.append(dict(subject=s, expression="neutral", mode="independent", mean=float(e.mean()),
-                         p95=float(np.percentile(e, 95)), seconds=time.perf_counter() - t))
-        neutrals.append(neutral["vertices_normalized"])
-        start = face_frame(neutral["vertices"], tn)[:FACE_END]
-        done += 1
+        neutrals = {}
+        for mode, kwargs in (("independent", {}), ("prior", {"shape_prior": prior})):
+            t = time.perf_counter()
+            neutrals[mode] = register_files(template, template_landmarks, path, **kwargs)
+            rows.append(position_row(neutrals[mode], tn, cov_n, s, "neutral", mode, time.perf_counter() - t))
+            done += 1
+        neutrals["tracked"] = neutrals["independent"]
+        starts = {m: face_frame(n["vertices"], tn)[:FACE_END] for m, n in neutrals.items()}
+        for mode in MODES:
+            stacks[mode]["neutrals"].append(neutrals[mode]["vertices_normalized"])
         for k, x in enumerate(LEARNT_EXPRESSIONS):
             path = os.path.join(db, s, x + ".obj")
             truth = np.load(path[:-4] + ".truth.npz", allow_pickle=False)
@@ -70,15 +81,12 @@ def register_all(db, subjects, template, template_landmarks):
                            - face_frame(tn["truth_vertices"], tn))[:FACE_END]
             for mode in MODES:
                 t = time.perf_counter()
-                options = tracking_options(neutral, path) if mode == "tracked" else {}
+                options = tracking_options(neutrals[mode], path) if mode != "independent" else {}
                 r = register_files(template, template_landmarks, path, **options)
-                seconds = time.perf_counter() - t
-                e = np.linalg.norm(r["vertices"][:FACE_END] - truth["truth_vertices"][:FACE_END], axis=1)[cov] * 10.0
-                motion = face_frame(r["vertices"], truth)[:FACE_END] - start
+                row = position_row(r, truth, cov, s, x, mode, time.perf_counter() - t)
+                motion = face_frame(r["vertices"], truth)[:FACE_END] - starts[mode]
                 m = np.linalg.norm(motion - true_motion, axis=1)[cov & cov_n]
-                rows.append(dict(subject=s, expression=x, mode=mode, mean=float(e.mean()),
-                                 p95=float(np.percentile(e, 95)), motion_mean=float(m.mean()),
-                                 motion_p95=float(np.percentile(m, 95)), seconds=seconds))
+                rows.append(dict(row, motion_mean=float(m.mean()), motion_p95=float(np.percentile(m, 95))))
                 stack = stacks[mode]
                 stack["expressions"].append(in_start_frame(r) if options else r["vertices_normalized"])
                 stack["subject_of"].append(i)
@@ -87,7 +95,7 @@ def register_all(db, subjects, template, template_landmarks):
             sys.stderr.write("\rbench: registered %d/%d scans (%s %s)   " % (done, count, s, x))
             sys.stderr.flush()
     sys.stderr.write("\n")
-    return rows, {m: Database("", list(subjects), np.stack(neutrals), np.stack(v["expressions"]),
+    return rows, {m: Database("", list(subjects), np.stack(v["neutrals"]), np.stack(v["expressions"]),
                               np.array(v["subject_of"], np.int32), np.array(v["expression_of"], np.int32),
                               template, None, "cm") for m, v in stacks.items()}
 
@@ -120,32 +128,34 @@ def model_errors(mesh_db, scan_db, registered, region):
     return {src: {q: float(np.mean(v)) for q, v in qs.items()} for src, qs in out.items()}
 
 
-def report_lines(rows, models, subjects, seconds):
-    by = lambda x, mode, key: np.mean([r[key] for r in rows if r["expression"] == x and r["mode"] == mode])
+def report_lines(rows, models, subjects, seconds, prior_modes):
+    def by(x, mode, key):
+        return np.mean([r[key] for r in rows if r["expression"] == x and r["mode"] == mode])
     lines = ["Measured by `make bench-registration-accuracy` (%d subjects x 8 scans of `make_face_db.py --kind "
              "scan`, seed 0: pose jitter, 0.2 mm depth noise, 1 mm landmark noise; %.0f min on 2 cores), over "
              "the face vertices each scan covers (a scan point within %.0f mm of the true vertex). *Position*: "
              "distance of each registered vertex to its true place. *Motion*: error of the expression's "
-             "motion from the subject's neutral, which is what the model learns." % (subjects, seconds / 60, COVERED_MM),
-             "",
-             "| scan | position, on its own: mean / p95 | position, tracked: mean / p95 | motion, on its own: mean / p95 "
-             "| motion, tracked: mean / p95 |", "|---|---:|---:|---:|---:|"]
-    n = [r for r in rows if r["expression"] == "neutral"]
-    lines.append("| neutral | %.2f / %.2f mm | - | - | - |" % (np.mean([r["mean"] for r in n]), np.mean([r["p95"] for r in n])))
+             "motion from the subject's neutral, which is what the model learns. *On its own*: the scan "
+             "registered from the template; *tracked*: from the subject's registered neutral (the default); "
+             "*prior*: tracked from a neutral registered with `--shape-prior` (the first %d of ICT-FaceKit's 100 "
+             "identity modes; the scans are made from all 100, so the prior cannot fit them exactly)."
+             % (subjects, seconds / 60, COVERED_MM, prior_modes), "",
+             "| scan | position, on its own | position, tracked | position, prior | motion, on its own "
+             "| motion, tracked | motion, prior |", "|---|---:|---:|---:|---:|---:|---:|"]
+    cell = lambda x, mode, key="": "%.2f / %.2f mm" % (by(x, mode, key + "mean" if key else "mean"),
+                                                       by(x, mode, key + "p95" if key else "p95"))
+    lines.append("| neutral | %s | %s | %s | - | - | - |" % (cell("neutral", "independent"), cell("neutral", "independent"),
+                                                            cell("neutral", "prior")))
     for x in LEARNT_EXPRESSIONS:
-        lines.append("| %s | %.2f / %.2f mm | %.2f / %.2f mm | %.2f / %.2f mm | %.2f / %.2f mm |" % (
-            x, by(x, "independent", "mean"), by(x, "independent", "p95"), by(x, "tracked", "mean"),
-            by(x, "tracked", "p95"), by(x, "independent", "motion_mean"), by(x, "independent", "motion_p95"),
-            by(x, "tracked", "motion_mean"), by(x, "tracked", "motion_p95")))
-    t = [r["seconds"] for r in rows]
-    lines += ["", "Seconds per scan: %.1f (independent %.1f, tracked %.1f)." % (
-        np.mean(t), np.mean([r["seconds"] for r in rows if r["mode"] == "independent"]),
-        np.mean([r["seconds"] for r in rows if r["mode"] == "tracked"])), "",
+        lines.append("| %s | %s |" % (x, " | ".join([cell(x, m) for m in MODES] + [cell(x, m, "motion_") for m in MODES])))
+    lines += ["", "Each cell is mean / 95th percentile. Seconds per scan: %s." % ", ".join(
+        "%s %.1f" % (m, np.mean([r["seconds"] for r in rows if r["mode"] == m])) for m in MODES), "",
         "Models built from these scans, each subject held out in turn (generation error on the held-out "
         "subject vs its true expressions, same vertices):", "",
         "| model built from | q = 0 | ratio | q = 1 | ratio |", "|---|---:|---:|---:|---:|"]
     for src, label in (("truth", "the true meshes"), ("independent", "scans registered on their own"),
-                       ("tracked", "scans tracked from each neutral (the default)")):
+                       ("tracked", "scans tracked from each neutral (the default)"),
+                       ("prior", "scans tracked from each neutral, neutral fitted with the shape prior")):
         lines.append("| %s | %.2f mm | %.2fx | %.2f mm | %.2fx |" % (
             label, models[src][0.0], models[src][0.0] / models["truth"][0.0], models[src][1.0],
             models[src][1.0] / models["truth"][1.0]))
@@ -157,6 +167,7 @@ def main():
     ap.add_argument("--subjects", type=int, default=12)
     ap.add_argument("--write-docs", action="store_true")
     ap.add_argument("--json", help="also write the per-scan rows and model errors here")
+    ap.add_argument("--prior-modes", type=int, default=30, help="ICT identity modes in the shape prior (default 30)")
     args = ap.parse_args()
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
@@ -164,11 +175,12 @@ def main():
         meshes = make_face_db(os.path.join(tmp, "meshes"), args.subjects)
         template = read_mesh(os.path.join(scans, "template.obj"))
         template_landmarks = read_landmarks(os.path.join(scans, "template.landmarks.json"))
+        prior = read_shape_prior(ICT_MODEL, template.vertex_count, template_landmarks[2], args.prior_modes)
         mesh_db = load_database(meshes)
         subjects = list(mesh_db.subjects)
-        rows, registered = register_all(scans, subjects, template, template_landmarks)
+        rows, registered = register_all(scans, subjects, template, template_landmarks, prior)
         models = model_errors(mesh_db, scans, registered, face_region(mesh_db))
-    lines = report_lines(rows, models, args.subjects, time.perf_counter() - t0)
+    lines = report_lines(rows, models, args.subjects, time.perf_counter() - t0, args.prior_modes)
     print("\n".join(lines))
     if args.json:
         with open(args.json, "w") as fh:

@@ -324,3 +324,25 @@ TEST(RegisterScan, TrackingRecoversTheScansRigidMotion) {
   const RegistrationResult u = register_scan(tmpl, lm, tmpl, lm, off);
   EXPECT_GT((u.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.2f);
 }
+
+TEST(RegisterScan, TrackingIgnoresLandmarkNoiseWhereTheSurfaceDidNotMove) {
+  // The scan is the start shape itself, but four of its landmarks were marked 2.5 mm off: where
+  // the surface did not move, those offsets are noise and must not warp the shape.
+  Mesh tmpl = sphere(32, 64, Eigen::Vector3d(1.15, 0.85, 1.0));
+  tmpl.vertices *= 11.f;
+  const Landmarks lm = face_landmarks();
+  Landmarks marked = lm;
+  for (const char* name : {"lm30", "lm48", "lm54", "lm08"})
+    marked.points.row(marked.find(name)) += Eigen::RowVector3f(0.25f, 0.1f, 0.f);
+  RegistrationOptions o;
+  o.nicp.stiffness = {50, 20, 10};
+  o.nicp.iterations_per_stage = 2;
+  o.nicp.max_normal_angle_deg = 80;
+  o.initial_vertices = normalization_transform(lm, "landmarks").apply_rows(tmpl.vertices.cast<double>()).cast<float>();
+  const RegistrationResult gated = register_scan(tmpl, lm, tmpl, marked, o);
+  EXPECT_LT((gated.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.03f);  // 0.3 mm
+  RegistrationOptions off = o;
+  off.track_static_surface_mm = 0;
+  const RegistrationResult ungated = register_scan(tmpl, lm, tmpl, marked, off);
+  EXPECT_GT((ungated.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.08f);
+}

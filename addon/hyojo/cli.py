@@ -26,13 +26,16 @@ def cmd_build_model(args):
     progress = None if args.quiet else ProgressLine("build-model")
     options = dict(method=args.method, components=args.components, variance=args.variance, C=args.C,
                    gamma=args.gamma, delta=args.delta)
+    if args.shape_prior_modes and not args.shape_prior:
+        raise HyojoError("--shape-prior-modes goes with --shape-prior")
     if args.template or args.template_landmarks:
         if not (args.template and args.template_landmarks):
             raise HyojoError("--template and --template-landmarks go together")
         from .core.registration import register_database
         db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
                                                   progress=ProgressLine("build-model: registering"),
-                                                  skip_failed=args.skip_failed)
+                                                  skip_failed=args.skip_failed, shape_prior=args.shape_prior,
+                                                  shape_prior_modes=args.shape_prior_modes)
         for (subject, expression), error in sorted(failures.items()):
             sys.stderr.write("build-model: skipped %s/%s: %s\n" % (subject, expression, error))
         mean = np.mean([r["mean_distance_mm"] for r in reports.values()])
@@ -40,6 +43,8 @@ def cmd_build_model(args):
                          % (len(reports), mean))
         model = build_model(db, progress=progress, **options)
     else:
+        if args.shape_prior:
+            raise HyojoError("--shape-prior is for registering raw scans: it needs --template and --template-landmarks")
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):
@@ -57,15 +62,21 @@ def cmd_register(args):
     from .core.registration import read_landmarks, register_files, register_tracked
     template = read_mesh(args.template)
     template_landmarks = read_landmarks(args.template_landmarks)
+    prior = None
+    if args.shape_prior:
+        from .core.shape_prior import read_shape_prior
+        prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes)
+    elif args.shape_prior_modes:
+        raise HyojoError("--shape-prior-modes goes with --shape-prior")
     if args.neutral_scan:
         result, _neutral = register_tracked(template, template_landmarks, args.scan, args.landmarks, args.neutral_scan,
-                                            args.neutral_landmarks, progress=ProgressLine("register"))
+                                            args.neutral_landmarks, progress=ProgressLine("register"), shape_prior=prior)
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_in_neutral_frame"]
     else:
         if args.neutral_landmarks:
             raise HyojoError("--neutral-landmarks goes with --neutral-scan")
         result = register_files(template, template_landmarks, args.scan, args.landmarks,
-                                progress=ProgressLine("register"))
+                                progress=ProgressLine("register"), shape_prior=prior)
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
     write_mesh(args.out, vertices, template.face_offsets, template.face_indices, result["colors"])
     report = dict(result["report"], frame=args.frame, out=os.path.abspath(args.out))
@@ -247,6 +258,13 @@ def cmd_evaluate(args):
     sys.stderr.write("evaluate: wrote %s (report.json, plots)\n" % summary)
 
 
+def _add_shape_prior_arguments(parser):
+    parser.add_argument("--shape-prior", metavar="PRIOR.npz",
+                        help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
+                             "before the ICP: less sliding on the neck, cheeks and forehead")
+    parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
+
+
 def make_parser():
     p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -267,6 +285,7 @@ def make_parser():
     b.add_argument("--template", help="register raw scans onto this template mesh first")
     b.add_argument("--template-landmarks", help="the template's landmarks")
     b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
+    _add_shape_prior_arguments(b)
     b.add_argument("--quiet", action="store_true", help="no progress lines")
     b.set_defaults(run=cmd_build_model)
 
@@ -305,6 +324,7 @@ def make_parser():
                                            "tracked from it (steadier expression motion)")
     rg.add_argument("--neutral-landmarks", help="its landmarks (default: NEUTRAL.landmarks.json)")
     rg.add_argument("--report", help="write the residual report as JSON")
+    _add_shape_prior_arguments(rg)
     rg.set_defaults(run=cmd_register)
 
     sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")

@@ -211,3 +211,20 @@ def test_scan_database_is_registered_and_marked(scene, scan_db_dir, tmp_path):
     flags = {row.name: row.present for row in s.database_rows}
     assert flags["s000"] == "RRRRRFRR" and flags["s001"] == flags["s002"] == "RRRRRRRR", flags
     assert (tmp_path / "scan.hyojo").exists() and s.model_subjects == 3
+
+
+def test_bad_shape_prior_is_named_and_nothing_is_written(scene, scan_db_dir, tmp_path):
+    """Build Model on a scan database with a shape prior of the wrong topology: the error names the
+    prior file, no scan is marked and no model file appears."""
+    import numpy as np
+    prior = tmp_path / "wrong_topology.npz"
+    np.savez(prior, neutral=np.zeros((10, 3), np.float32), identity_modes=np.zeros((2, 10, 3), np.float32))
+    s = scene.hyojo
+    s.database_dir = scan_db_dir
+    s.model_path = str(tmp_path / "prior.hyojo")
+    s.shape_prior = str(prior)
+    assert bpy.ops.hyojo.scan_database() == {"FINISHED"}
+    before = [row.present for row in s.database_rows]
+    with pytest.raises(RuntimeError, match="wrong_topology.npz"):
+        bpy.ops.hyojo.build_model()
+    assert [row.present for row in s.database_rows] == before and not (tmp_path / "prior.hyojo").exists()

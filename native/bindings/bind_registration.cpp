@@ -91,7 +91,8 @@ void bind_registration(py::module_& m) {
          std::vector<double> landmark_weight, std::vector<double> max_distance_mm, int iterations_per_stage,
          double max_normal_angle_deg, double translation_weight, bool coarse_tps, bool surface_warp, double tps_regularization_mm,
          double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool point_to_plane,
-         const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, const py::object& progress) {
+         const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, double track_static_surface_mm, const py::object& shape_prior_mean, const py::object& shape_prior_modes,
+         double shape_prior_weight, double shape_prior_landmark_weight, const py::object& progress) {
         Mesh tmesh = mesh_from(tv, tfo, tfi, "template");
         Mesh smesh = mesh_from(sv, sfo, sfi, "scan");
         if (!scol.is_none()) smesh.colors = view_rows(scol.cast<CArray<float>>(), 3, "scan: colors");
@@ -119,6 +120,16 @@ void bind_registration(py::module_& m) {
         o.align_initial = align_initial;
         o.track_decay_hops = track_decay_hops;
         o.track_landmark_noise_mm = track_landmark_noise_mm;
+        o.track_static_surface_mm = track_static_surface_mm;
+        if (shape_prior_mean.is_none() != shape_prior_modes.is_none())
+          throw Error("shape prior: give both shape_prior_mean and shape_prior_modes");
+        if (!shape_prior_mean.is_none()) {
+          o.shape_prior.mean = view_rows(shape_prior_mean.cast<CArray<float>>(), 3, "shape prior: mean").cast<double>();
+          o.shape_prior.modes = view_rows(shape_prior_modes.cast<CArray<float>>(), 3 * o.shape_prior.mean.rows(),
+                                          "shape prior: modes").cast<double>();
+          o.shape_prior_options.prior_weight = shape_prior_weight;
+          o.shape_prior_options.landmark_weight = shape_prior_landmark_weight;
+        }
         ProgressFn fn;
         if (!progress.is_none()) {
           py::function f = progress.cast<py::function>();
@@ -144,6 +155,8 @@ void bind_registration(py::module_& m) {
         out["scan_to_normalized"] = similarity_dict(r.scan_to_normalized);
         out["template_to_normalized"] = similarity_dict(r.template_to_normalized);
         out["initial_alignment"] = similarity_dict(r.initial_alignment);
+        const py::ssize_t k = r.shape_prior_weights.size();
+        out["shape_prior_weights"] = k ? py::object(to_numpy(std::move(r.shape_prior_weights), {k})) : py::none();
         const auto& rep = r.report;
         py::dict d;
         d["mean_distance_mm"] = rep.mean_distance_mm;
@@ -175,11 +188,17 @@ void bind_registration(py::module_& m) {
       py::arg("direct_solver") = NicpOptions{}.direct_solver,
       py::arg("point_to_plane") = NicpOptions{}.point_to_plane, py::arg("initial_vertices") = py::none(),
       py::arg("align_initial") = RegistrationOptions{}.align_initial,
-      py::arg("track_decay_hops") = RegistrationOptions{}.track_decay_hops, 
-      py::arg("track_landmark_noise_mm") = RegistrationOptions{}.track_landmark_noise_mm, py::arg("progress") = py::none(),
+      py::arg("track_decay_hops") = RegistrationOptions{}.track_decay_hops,
+      py::arg("track_landmark_noise_mm") = RegistrationOptions{}.track_landmark_noise_mm,
+      py::arg("track_static_surface_mm") = RegistrationOptions{}.track_static_surface_mm,
+      py::arg("shape_prior_mean") = py::none(), py::arg("shape_prior_modes") = py::none(),
+      py::arg("shape_prior_weight") = ShapePriorOptions{}.prior_weight,
+      py::arg("shape_prior_landmark_weight") = ShapePriorOptions{}.landmark_weight, py::arg("progress") = py::none(),
       "Register the template to a scan (landmark frame, thin-plate spline, non-rigid ICP). Returns dict "
       "vertices (scan frame), vertices_normalized, colors (or None), matched (bool), scan_to_normalized, "
       "template_to_normalized, report (distances in mm). initial_vertices (N,3): start shape in the scan's "
-      "normalised frame and units (e.g. vertices_normalized of the subject's registered neutral). Empty schedules keep the defaults; units '' = "
+      "normalised frame and units (e.g. vertices_normalized of the subject's registered neutral). shape_prior_mean "
+      "(N,3) and shape_prior_modes (K,N,3) or (K,3N): identity modes in the template's frame and units, fitted "
+      "first (shape_prior_weights returns the weights). Empty schedules keep the defaults; units '' = "
       "from the landmarks (detected).");
 }

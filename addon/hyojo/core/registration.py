@@ -13,6 +13,7 @@ from .database import Database, landmarks_file_for, scan_database_folder
 from .errors import HyojoError, native_call
 from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from .meshio import Mesh, read_mesh
+from .shape_prior import ShapePrior, read_shape_prior
 
 
 def read_landmarks(path):
@@ -26,9 +27,11 @@ def _similarity_apply(sim, points):
     return (s * np.asarray(points, float) @ r.T + t).astype(np.float32)
 
 
-def register_files(template, template_landmarks, scan_path, landmarks_path=None, progress=None, **options):
+def register_files(template, template_landmarks, scan_path, landmarks_path=None, progress=None, shape_prior=None,
+                   **options):
     """Register the template (a Mesh and (names, points, units)) to one scan file. Returns the
-    native result dict: vertices (scan frame), vertices_normalized, colors, matched, report, ..."""
+    native result dict: vertices (scan frame), vertices_normalized, colors, matched, report, ...
+    `shape_prior` (a ShapePrior) is fitted first unless the options give a start shape."""
     scan = read_mesh(scan_path)
     landmarks_path = landmarks_path or landmarks_file_for(os.fspath(scan_path))
     if not landmarks_path:
@@ -38,6 +41,8 @@ def register_files(template, template_landmarks, scan_path, landmarks_path=None,
         raise HyojoError("%s: a point cloud; registration needs a triangulated scan (mesh faces)" % scan_path)
     names, points, units = read_landmarks(landmarks_path)
     tnames, tpoints, tunits = template_landmarks
+    if shape_prior is not None and "initial_vertices" not in options:
+        options.update(shape_prior.native_options())
     try:
         return native_call(native.load().register_scan, template.vertices, template.face_offsets,
                            template.face_indices, tnames, tpoints, scan.vertices, scan.face_offsets,
@@ -79,19 +84,20 @@ def in_start_frame(result):
 
 
 def register_tracked(template, template_landmarks, scan_path, landmarks_path, neutral_path, neutral_landmarks_path=None,
-                     progress=None):
+                     progress=None, shape_prior=None):
     """Register the subject's neutral scan, then `scan_path` starting from it. Returns (result,
     neutral result); result["vertices_in_neutral_frame"] is the scan in the neutral's normalised frame."""
     from .progress import scaled
     neutral = register_files(template, template_landmarks, neutral_path, neutral_landmarks_path,
-                             progress=scaled(progress, 0.0, 0.5))
+                             progress=scaled(progress, 0.0, 0.5), shape_prior=shape_prior)
     result = register_files(template, template_landmarks, scan_path, landmarks_path, progress=scaled(progress, 0.5, 1.0),
                             **tracking_options(neutral, scan_path))
     result["vertices_in_neutral_frame"] = in_start_frame(result)
     return result, neutral
 
 
-def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True):
+def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True,
+                      shape_prior=None, shape_prior_modes=None):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
     failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
 
@@ -99,9 +105,12 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     start from it: rigidly re-posed on the scan, warped only where the landmarks clearly moved,
     then fitted. Their results are put in the neutral's frame, so an expression's displacement
     carries neither the landmark frame's noise nor the neutral's sliding on the template.
-    One scan at a time: each registration already runs on all cores (OpenMP)."""
+    `shape_prior`: a path to a prior .npz (core.shape_prior; its first `shape_prior_modes` modes) or
+    a ShapePrior, fitted to every scan that does not start from its neutral. One scan at a time: each registration already runs on all cores (OpenMP)."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
+    if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
+        shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2], shape_prior_modes)
     subjects, files = scan_database_folder(root)
     keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
     results, failures, reports, in_neutral_frame = {}, {}, {}, {}
@@ -120,7 +129,8 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
                 error = "not registered: the neutral scan of %s failed" % subject
             else:
                 try:
-                    result = register_files(template, template_landmarks, files[key], **options)
+                    result = register_files(template, template_landmarks, files[key], shape_prior=shape_prior,
+                                            **options)
                 except HyojoError as exc:
                     error = str(exc)
             if error:

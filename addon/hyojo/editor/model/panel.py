@@ -26,6 +26,9 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
         col = layout.column(align=True)
         col.prop(s, "template_mesh")
         col.prop(s, "template_landmarks")
+        col.prop(s, "shape_prior")
+        if s.shape_prior:
+            col.prop(s, "shape_prior_modes")
         col.prop(s, "skip_failed")
         if s.database_rows:
             split = layout.split(factor=0.3)

@@ -18,6 +18,12 @@ class HyojoSceneSettings(bpy.types.PropertyGroup):
                                             description="Raw scans are registered onto this mesh (empty: the scan "
                                                         "database's own template, if its manifest names one)")
     template_landmarks: bpy.props.StringProperty(name="Template Landmarks", subtype="FILE_PATH")
+    shape_prior: bpy.props.StringProperty(name="Shape Prior", subtype="FILE_PATH",
+                                          description="Optional .npz of identity modes in the template's topology "
+                                                      "(e.g. ICT-FaceKit's), fitted to each neutral scan first: less "
+                                                      "sliding on the neck, cheeks and forehead")
+    shape_prior_modes: bpy.props.IntProperty(name="Prior Modes", default=0, min=0,
+                                             description="Use the prior's first N modes; 0 uses all")
     skip_failed: bpy.props.BoolProperty(name="Skip Failed Scans", default=False,
                                         description="Build from the scans that registered instead of stopping")
     model_path: bpy.props.StringProperty(name="Model File", subtype="FILE_PATH", default="//face.hyojo",

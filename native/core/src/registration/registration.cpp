@@ -1,202 +1,23 @@
 // Non-rigid ICP (optimal-step, per-vertex affine) and the full template-to-scan registration.
 #include "hyojo/registration/registration.hpp"
 
-#include <nanoflann.hpp>
-
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <array>
-#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <memory>
 #include <unordered_map>
 
 #include "hyojo/error.hpp"
 #include "hyojo/registration/surface_warp.hpp"
+#include "scan_surface.hpp"
 
 namespace hyojo::registration {
 
 namespace {
-
-// Fan-triangulates polygons, checking indices against `vertex_count`.
-std::vector<Eigen::Vector3i> triangles_of(const Mesh& m, int vertex_count, const std::string& what) {
-  std::vector<Eigen::Vector3i> tris;
-  if (m.face_offsets.empty()) return tris;
-  if (m.face_offsets.back() != static_cast<int>(m.face_indices.size()))
-    throw Error(what + ": face_offsets do not match face_indices");
-  for (int f = 0; f + 1 < static_cast<int>(m.face_offsets.size()); ++f) {
-    const int b = m.face_offsets[f], e = m.face_offsets[f + 1];
-    if (e < b) throw Error(what + ": face_offsets are not increasing at face " + std::to_string(f));
-    for (int k = b; k < e; ++k)
-      if (m.face_indices[k] < 0 || m.face_indices[k] >= vertex_count)
-        throw Error(what + ": face " + std::to_string(f) + " has an out-of-range vertex index");
-    for (int k = b + 1; k + 1 < e; ++k)
-      tris.emplace_back(m.face_indices[b], m.face_indices[k], m.face_indices[k + 1]);
-  }
-  return tris;
-}
-
-// Area-weighted vertex normals, oriented so that most of the surface faces +z (out of the face in
-// the normalised frame), which makes the test independent of the files' winding.
-RowMatrixXd vertex_normals(const Eigen::Ref<const RowMatrixXd>& V, const std::vector<Eigen::Vector3i>& tris) {
-  RowMatrixXd N = RowMatrixXd::Zero(V.rows(), 3);
-  for (const auto& t : tris) {
-    const Eigen::Vector3d a = V.row(t[0]).transpose(), b = V.row(t[1]).transpose(), c = V.row(t[2]).transpose();
-    const Eigen::RowVector3d n = (b - a).cross(c - a).transpose();
-    for (int k = 0; k < 3; ++k) N.row(t[k]) += n;
-  }
-  for (Eigen::Index i = 0; i < N.rows(); ++i) {
-    const double l = N.row(i).norm();
-    if (l > 0) N.row(i) /= l;
-  }
-  return N;
-}
-
-struct CloudAdaptor {
-  const std::vector<float>* xyz;
-  size_t kdtree_get_point_count() const { return xyz->size() / 3; }
-  float kdtree_get_pt(size_t i, size_t d) const { return (*xyz)[3 * i + d]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
-                                                   std::uint32_t>;
-
-// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5) with barycentrics.
-Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c, Eigen::Vector3d& bary) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) { bary = {1, 0, 0}; return a; }
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) { bary = {0, 1, 0}; return b; }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    bary = {1 - v, v, 0};
-    return a + v * ab;
-  }
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) { bary = {0, 0, 1}; return c; }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    bary = {1 - w, 0, w};
-    return a + w * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    bary = {0, 1 - w, w};
-    return b + w * (c - b);
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  bary = {1 - v - w, v, w};
-  return a + ab * v + ac * w;
-}
-
-// The scan as a closest-point oracle: k-d tree on vertices, then the triangles around the nearest.
-class ScanSurface {
- public:
-  ScanSurface(const Eigen::Ref<const RowMatrixXd>& V, const Mesh& topology, const std::string& what)
-      : V_(V), xyz_(static_cast<size_t>(V.size())), adaptor_{&xyz_} {
-    for (Eigen::Index i = 0; i < V.rows(); ++i)
-      for (int d = 0; d < 3; ++d) xyz_[3 * i + d] = static_cast<float>(V(i, d));
-    tris_ = triangles_of(topology, static_cast<int>(V.rows()), what);
-    // Vertex -> incident triangles (CSR) and which triangle edges lie on the border.
-    start_.assign(V.rows() + 1, 0);
-    for (const auto& t : tris_)
-      for (int k = 0; k < 3; ++k) ++start_[t[k] + 1];
-    for (Eigen::Index i = 0; i < V.rows(); ++i) start_[i + 1] += start_[i];
-    incident_.resize(start_.back());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (int f = 0; f < static_cast<int>(tris_.size()); ++f)
-      for (int k = 0; k < 3; ++k) incident_[fill[tris_[f][k]]++] = f;
-    std::unordered_map<std::uint64_t, int> edge_count;
-    edge_count.reserve(tris_.size() * 2);
-    auto key = [](int a, int b) {
-      if (a > b) std::swap(a, b);
-      return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-    };
-    for (const auto& t : tris_)
-      for (int k = 0; k < 3; ++k) ++edge_count[key(t[(k + 1) % 3], t[(k + 2) % 3])];
-    border_.resize(tris_.size());
-    normals_.resize(tris_.size(), 3);
-    Eigen::Vector3d total = Eigen::Vector3d::Zero();
-    double abs_z = 0;
-    for (size_t f = 0; f < tris_.size(); ++f) {
-      const auto& t = tris_[f];
-      for (int k = 0; k < 3; ++k) border_[f][k] = edge_count[key(t[(k + 1) % 3], t[(k + 2) % 3])] == 1;
-      const Eigen::Vector3d a = V.row(t[0]).transpose(), b = V.row(t[1]).transpose(), c = V.row(t[2]).transpose();
-      const Eigen::Vector3d n = (b - a).cross(c - a);
-      total += n;
-      abs_z += std::abs(n.z());
-      const double l = n.norm();
-      normals_.row(f) = (l > 0 ? Eigen::Vector3d(n / l) : Eigen::Vector3d::Zero()).transpose();
-    }
-    if (total.z() < -0.1 * abs_z) normals_ = -normals_;  // clearly backward-wound: flip
-    tree_ = std::make_unique<KdTree>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree_->buildIndex();
-  }
-
-  bool has_triangles() const { return !tris_.empty(); }
-
-  struct Hit {
-    Eigen::Vector3d point, normal = Eigen::Vector3d::Zero(), bary{1, 0, 0};
-    int triangle = -1, vertex = -1;
-    bool border = false;
-  };
-
-  Hit closest(const Eigen::Vector3d& q) const {
-    const float qf[3] = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
-    std::uint32_t idx = 0;
-    float d2 = 0;
-    tree_->knnSearch(qf, 1, &idx, &d2);
-    Hit h;
-    h.vertex = static_cast<int>(idx);
-    h.point = V_.row(idx).transpose();
-    double best = (h.point - q).squaredNorm();
-    bool on_triangle = false;
-    for (int k = start_[idx]; k < start_[idx + 1]; ++k) {
-      const int f = incident_[k];
-      const auto& t = tris_[f];
-      Eigen::Vector3d bary;
-      const Eigen::Vector3d p = closest_on_triangle(q, V_.row(t[0]).transpose(), V_.row(t[1]).transpose(),
-                                                    V_.row(t[2]).transpose(), bary);
-      const double d = (p - q).squaredNorm();
-      if (!on_triangle || d < best) {
-        on_triangle = true;
-        best = d;
-        h.point = p;
-        h.bary = bary;
-        h.triangle = f;
-      }
-    }
-    if (h.triangle >= 0) {
-      h.normal = normals_.row(h.triangle).transpose();
-      for (int k = 0; k < 3; ++k)
-        if (border_[h.triangle][k] && h.bary[k] < 1e-9) h.border = true;
-    }
-    return h;
-  }
-
-  const Eigen::Vector3i& triangle(int f) const { return tris_[f]; }
-
- private:
-  Eigen::Ref<const RowMatrixXd> V_;
-  std::vector<float> xyz_;
-  CloudAdaptor adaptor_;
-  std::vector<Eigen::Vector3i> tris_;
-  std::vector<int> start_, incident_;
-  std::vector<std::array<bool, 3>> border_;
-  RowMatrixXd normals_;
-  std::unique_ptr<KdTree> tree_;
-};
 
 template <typename T>
 T stage_value(const std::vector<T>& v, size_t stage, const char* name) {
@@ -262,6 +83,29 @@ Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>&
     if (angle < 1e-6 && x.tail<3>().norm() < 1e-5) break;
   }
   return total;
+}
+
+// How far the scan's surface lies from the shape X near each anchor vertex: the median
+// point-to-plane distance of X's vertices within `radius` of it (frame units; infinity when none
+// of them finds the scan). Near zero where the face did not move, whatever its landmarks say.
+std::vector<double> surface_change_near(const RowMatrixXd& X, const ScanSurface& scan, const std::vector<int>& anchors,
+                                        double radius) {
+  const int n = static_cast<int>(X.rows());
+  std::vector<double> distance(n, -1.0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = X.row(i).transpose();
+    const ScanSurface::Hit h = scan.closest(p);
+    if (h.triangle >= 0 && !h.border) distance[i] = std::abs(h.normal.dot(p - h.point));
+  }
+  std::vector<double> out;
+  for (int a : anchors) {
+    std::vector<double> near;
+    for (int i = 0; i < n; ++i)
+      if (distance[i] >= 0 && (X.row(i) - X.row(a)).squaredNorm() < radius * radius) near.push_back(distance[i]);
+    out.push_back(near.empty() ? std::numeric_limits<double>::infinity() : percentile(near, 0.5));
+  }
+  return out;
 }
 
 }  // namespace
@@ -474,12 +318,13 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   }
   RowMatrixXd TV = has_initial ? RowMatrixXd(opt.initial_vertices.cast<double>() * c) : TV0;
   const RowMatrixXd SV = Ts.apply_rows(smesh.vertices.cast<double>());
+  std::unique_ptr<ScanSurface> surface;  // built once while tracking (alignment and motion gate)
+  if (has_initial) surface = std::make_unique<ScanSurface>(SV, smesh, "scan");
   if (has_initial && opt.align_initial) {
     report(progress, 0.01, "rigid alignment");
-    const ScanSurface surface(SV, smesh, "scan");
     const int data_n = opt.data_vertex_count < 0 ? static_cast<int>(TV.rows())
                                                  : std::min(static_cast<int>(TV.rows()), opt.data_vertex_count);
-    const Similarity a = rigid_align(TV, triangles_of(tmesh, tmesh.vertex_count(), "template"), surface, data_n);
+    const Similarity a = rigid_align(TV, triangles_of(tmesh, tmesh.vertex_count(), "template"), *surface, data_n);
     TV = a.apply_rows(TV);
     res.initial_alignment = a;
     res.initial_alignment.t /= c;  // internal centimetres -> the scan's normalised units
@@ -504,13 +349,24 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     Eigen::Index best = 0;
     (TV0.rowwise() - tl.row(k)).rowwise().squaredNorm().minCoeff(&best);
     anchor_vertex[k] = static_cast<int>(best);
-    // On a start shape the landmark keeps its offset from that vertex.
-    if (has_initial) tl.row(k) += TV.row(best) - TV0.row(best);
   }
+  // A shape prior fitted to the scan becomes the start shape.
+  const bool use_prior = !has_initial && !opt.shape_prior.empty();
+  if (use_prior) {
+    report(progress, 0.01, "shape prior");
+    const ShapePriorFit fit = fit_shape_prior(opt.shape_prior.transformed(Tt), tmesh, SV, smesh, anchor_vertex, sl,
+                                              opt.shape_prior_options, 10.0, opt.data_vertex_count);
+    TV = fit.vertices;
+    res.shape_prior_weights = fit.weights;
+  }
+  const bool from_start_shape = has_initial || use_prior;
+  // On a start shape each landmark keeps its offset from its vertex.
+  if (from_start_shape)
+    for (size_t k = 0; k < ti.size(); ++k) tl.row(k) += TV.row(anchor_vertex[k]) - TV0.row(anchor_vertex[k]);
   report(progress, 0.02, "coarse warp");
   RowMatrixXd warped = TV, warped_lm = tl;
   // A start shape already has the subject's form: only the surface warp moves it (fading).
-  if (opt.coarse_tps && !has_initial) {
+  if (opt.coarse_tps && !from_start_shape) {
     // Landmarks defined as the same template point (subnasale is lm33) would make the spline singular.
     // Landmarks close together on the template that the scan pulls far apart (inner lips of a
     // closed template on an open mouth) would fold space around them; with the surface warp on,
@@ -541,14 +397,22 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   if (opt.surface_warp) {
     RowMatrixXd residual = sl - warped_lm;
     moved.assign(ti.size(), true);
-    if (has_initial)
+    // While tracking, a landmark where the scan's surface did not move keeps the start shape
+    // whatever its marked position says (that offset is marking noise).
+    std::vector<double> gate(ti.size(), 1.0);
+    if (has_initial && opt.track_static_surface_mm > 0) {
+      const std::vector<double> change = surface_change_near(TV, *surface, anchor_vertex, 0.8);
+      const double lo = opt.track_static_surface_mm / 10.0;
+      for (size_t k = 0; k < ti.size(); ++k) gate[k] = std::clamp((change[k] - lo) / lo, 0.0, 1.0);
+    }
+    if (from_start_shape)
       for (Eigen::Index k = 0; k < residual.rows(); ++k) {
         const double len = residual.row(k).norm(), noise = opt.track_landmark_noise_mm / 10.0;
-        residual.row(k) *= len > noise ? 1.0 - (noise * noise) / (len * len) : 0.0;  // garrote
-        moved[k] = len > noise;
+        residual.row(k) *= (len > noise ? 1.0 - (noise * noise) / (len * len) : 0.0) * gate[k];  // garrote
+        moved[k] = len > noise && gate[k] > 0;
       }
     const RowMatrixXd correction = biharmonic_interpolate(tmesh, tmesh.vertex_count(), anchor_vertex, residual,
-                                                          has_initial ? opt.track_decay_hops : 0.0);
+                                                          from_start_shape ? opt.track_decay_hops : 0.0);
     warped += correction;
     for (size_t k = 0; k < ti.size(); ++k) warped_lm.row(k) += correction.row(anchor_vertex[k]);
   }
@@ -557,7 +421,7 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     anchors.push_back({anchor_vertex[k], warped_lm.row(k).transpose(), sl.row(k).transpose()});
   // Tracking: a landmark that did not clearly move holds the warped shape instead of its noisy
   // position; one that moved pulls to where it was marked (the warp shortened its offset).
-  if (has_initial && opt.surface_warp)
+  if (from_start_shape && opt.surface_warp)
     for (size_t k = 0; k < ti.size(); ++k)
       if (!moved[k]) anchors[k].target = warped_lm.row(k).transpose();
   const ProgressFn sub = progress ? ProgressFn([&](double f, const std::string& w) { progress(0.05 + 0.9 * f, w); })

@@ -7,6 +7,7 @@
 
 #include "hyojo/mesh.hpp"
 #include "hyojo/registration/landmarks.hpp"
+#include "hyojo/registration/shape_prior.hpp"
 #include "hyojo/registration/transform.hpp"
 #include "hyojo/types.hpp"
 
@@ -58,6 +59,15 @@ struct RegistrationOptions {
   // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
   // stay nearly whole) before it warps the shape or pulls as a landmark.
   double track_landmark_noise_mm = 1.5;
+  // While tracking, a landmark's offset counts only where the scan's surface moved away from the
+  // re-posed start shape: not at all below this median distance (within 8 mm of the landmark),
+  // wholly from twice it. 0: no such test.
+  double track_static_surface_mm = 0.3;
+  // Optional identity modes in the template's topology, frame and units. Without a start shape,
+  // the prior is fitted to the scan and its landmarks first, and the fitted shape is then treated
+  // like a start shape (surface warp with the garrote and fading, then the ICP).
+  ShapePrior shape_prior;
+  ShapePriorOptions shape_prior_options;
 };
 
 struct RegistrationReport {
@@ -78,6 +88,7 @@ struct RegistrationResult {
   // The rigid motion given to the start shape (normalised frame, scan units; identity without one):
   // its inverse puts the result in the start shape's frame, e.g. the subject's neutral.
   Similarity initial_alignment;
+  Eigen::VectorXd shape_prior_weights;  // the fitted prior's weights (empty without a prior)
   RegistrationReport report;
 };
 

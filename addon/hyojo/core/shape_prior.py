@@ -1,0 +1,87 @@
+"""Shape priors for registration: a morphable model's identity modes in the template's topology.
+
+A prior file is an .npz (read without pickle) holding the mean shape and the modes, one row per
+template vertex in the template's vertex order, with weights of unit variance:
+  neutral (or mean)          (V, 3)
+  identity_modes (or modes)  (K, V, 3) or (K, 3V)
+  sd (optional)              (K,) standard deviation of each mode's weight, when the modes are unit vectors
+  units (optional)           "cm" or "mm"; default: the template's
+This is the layout of ICT-FaceKit's model as the shared corpus stores it (ict_face_model.npz).
+"""
+import os
+import zipfile
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import HyojoError
+
+_MM_PER_UNIT = {"mm": 1.0, "cm": 10.0}
+
+
+@dataclass(frozen=True)
+class ShapePrior:
+    path: str
+    mean: np.ndarray    # (V, 3) float32, template units
+    modes: np.ndarray   # (K, V, 3) float32, C-contiguous, template units per unit weight
+
+    @property
+    def mode_count(self):
+        return self.modes.shape[0]
+
+    def native_options(self):
+        """register_scan keyword arguments."""
+        return {"shape_prior_mean": self.mean, "shape_prior_modes": self.modes}
+
+
+def _first(data, names, path):
+    for name in names:
+        if name in data.files:
+            return data[name]
+    raise HyojoError("%s: no %s array in the shape prior (it needs the mean shape and the identity modes)"
+                     % (path, " or ".join(repr(n) for n in names)))
+
+
+def read_shape_prior(path, template_vertex_count, template_units="", modes=None):
+    """Reads a prior .npz for a template of `template_vertex_count` vertices in `template_units`,
+    keeping its first `modes` modes (None: all). Errors name the file and the field."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise HyojoError("%s: shape prior file not found" % path)
+    if not zipfile.is_zipfile(path):
+        raise HyojoError("%s: not a readable .npz shape prior (numpy's savez writes one)" % path)
+    try:
+        data = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as error:
+        raise HyojoError("%s: not a readable .npz shape prior (%s)" % (path, error)) from None
+    with data:
+        mean = np.asarray(_first(data, ("neutral", "mean"), path), np.float64)
+        all_modes = np.asarray(_first(data, ("identity_modes", "modes"), path), np.float64)
+        sd = np.asarray(data["sd"], np.float64) if "sd" in data.files else None
+        units = str(data["units"]) if "units" in data.files else ""
+    if mean.ndim != 2 or mean.shape[1] != 3:
+        raise HyojoError("%s: the mean shape must be (vertices, 3), not %s" % (path, mean.shape))
+    if mean.shape[0] != template_vertex_count:
+        raise HyojoError("%s: the shape prior has %d vertices but the template has %d; the prior must use the "
+                         "template's topology (same vertices, same order)" % (path, mean.shape[0], template_vertex_count))
+    if all_modes.ndim == 2 and all_modes.shape[1] == 3 * mean.shape[0]:
+        all_modes = all_modes.reshape(all_modes.shape[0], mean.shape[0], 3)
+    if all_modes.ndim != 3 or all_modes.shape[1:] != mean.shape:
+        raise HyojoError("%s: the modes must be (modes, %d, 3), not %s" % (path, mean.shape[0], all_modes.shape))
+    count = all_modes.shape[0] if modes is None else int(modes)
+    if not 1 <= count <= all_modes.shape[0]:
+        raise HyojoError("%s: asked for %d modes but the prior has %d" % (path, count, all_modes.shape[0]))
+    chosen = all_modes[:count]
+    if sd is not None:
+        if sd.shape != (all_modes.shape[0],):
+            raise HyojoError("%s: 'sd' must hold one value per mode (%d), not %s" % (path, all_modes.shape[0], sd.shape))
+        chosen = chosen * sd[:count, None, None]
+    if not (np.isfinite(mean).all() and np.isfinite(chosen).all()):
+        raise HyojoError("%s: the shape prior holds NaN or infinite values" % path)
+    if units and template_units and units != template_units:
+        if units not in _MM_PER_UNIT or template_units not in _MM_PER_UNIT:
+            raise HyojoError("%s: unknown units %r (cm or mm)" % (path, units))
+        factor = _MM_PER_UNIT[units] / _MM_PER_UNIT[template_units]
+        mean, chosen = mean * factor, chosen * factor
+    return ShapePrior(path=path, mean=np.ascontiguousarray(mean, np.float32),
+                      modes=np.ascontiguousarray(chosen, np.float32))
