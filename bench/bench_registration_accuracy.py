@@ -142,8 +142,7 @@ def report_lines(rows, models, subjects, seconds, prior_modes):
              % (subjects, seconds / 60, COVERED_MM, prior_modes), "",
              "| scan | position, on its own | position, tracked | position, prior | motion, on its own "
              "| motion, tracked | motion, prior |", "|---|---:|---:|---:|---:|---:|---:|"]
-    cell = lambda x, mode, key="": "%.2f / %.2f mm" % (by(x, mode, key + "mean" if key else "mean"),
-                                                       by(x, mode, key + "p95" if key else "p95"))
+    cell = lambda x, mode, key="": "%.2f / %.2f mm" % (by(x, mode, key + "mean"), by(x, mode, key + "p95"))
     lines.append("| neutral | %s | %s | %s | - | - | - |" % (cell("neutral", "independent"), cell("neutral", "independent"),
                                                             cell("neutral", "prior")))
     for x in LEARNT_EXPRESSIONS:

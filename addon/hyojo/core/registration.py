@@ -14,6 +14,7 @@ from .errors import HyojoError, native_call
 from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from .meshio import Mesh, read_mesh
 from .shape_prior import ShapePrior, read_shape_prior
+from .units import MM_PER_UNIT
 
 
 def read_landmarks(path):
@@ -57,9 +58,6 @@ def _inverse_apply(sim, points):
     return ((np.asarray(points, float) - t) @ r / s).astype(np.float32)
 
 
-_MM_PER_UNIT = {"mm": 1.0, "cm": 10.0}
-
-
 def _units_of(scan_path):
     """Units the scan's landmarks file declares ("" when it does not say or cannot be read)."""
     path = landmarks_file_for(os.fspath(scan_path))
@@ -73,8 +71,8 @@ def tracking_options(neutral_result, scan_path):
     """register_files options that start a scan of the same subject from its registered neutral."""
     start = neutral_result["vertices_normalized"]
     unit_from, unit_to = neutral_result["report"]["scan_units"], _units_of(scan_path)
-    if unit_from in _MM_PER_UNIT and unit_to in _MM_PER_UNIT:
-        start = start * np.float32(_MM_PER_UNIT[unit_from] / _MM_PER_UNIT[unit_to])
+    if unit_from in MM_PER_UNIT and unit_to in MM_PER_UNIT:
+        start = start * np.float32(MM_PER_UNIT[unit_from] / MM_PER_UNIT[unit_to])
     return {"initial_vertices": np.ascontiguousarray(start, np.float32)}
 
 

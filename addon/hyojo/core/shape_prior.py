@@ -15,8 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import HyojoError
-
-_MM_PER_UNIT = {"mm": 1.0, "cm": 10.0}
+from .units import MM_PER_UNIT
 
 
 @dataclass(frozen=True)
@@ -79,9 +78,9 @@ def read_shape_prior(path, template_vertex_count, template_units="", modes=None)
     if not (np.isfinite(mean).all() and np.isfinite(chosen).all()):
         raise HyojoError("%s: the shape prior holds NaN or infinite values" % path)
     if units and template_units and units != template_units:
-        if units not in _MM_PER_UNIT or template_units not in _MM_PER_UNIT:
+        if units not in MM_PER_UNIT or template_units not in MM_PER_UNIT:
             raise HyojoError("%s: unknown units %r (cm or mm)" % (path, units))
-        factor = _MM_PER_UNIT[units] / _MM_PER_UNIT[template_units]
+        factor = MM_PER_UNIT[units] / MM_PER_UNIT[template_units]
         mean, chosen = mean * factor, chosen * factor
     return ShapePrior(path=path, mean=np.ascontiguousarray(mean, np.float32),
                       modes=np.ascontiguousarray(chosen, np.float32))

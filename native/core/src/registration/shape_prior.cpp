@@ -58,11 +58,14 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
   fit.weights = Eigen::VectorXd::Zero(K);
   // Unknowns are in centimetres, like the option weights: residuals are scaled by `to_cm`.
   const double to_cm = mm_per_unit / 10.0;
+  // The prior's shape for the current weights, posed.
+  auto posed_shape = [&]() {
+    const Eigen::VectorXd flat =
+        prior.mean.reshaped<Eigen::RowMajor>().transpose() + prior.modes.transpose() * fit.weights;
+    return fit.pose.apply_rows(Eigen::Map<const RowMatrixXd>(flat.data(), n, 3));
+  };
   for (int it = 0; it < opt.iterations; ++it) {
-    const Eigen::VectorXd shape_flat = prior.mean.reshaped<Eigen::RowMajor>().transpose() +
-                                       prior.modes.transpose() * fit.weights;
-    RowMatrixXd X = Eigen::Map<const RowMatrixXd>(shape_flat.data(), n, 3);
-    X = fit.pose.apply_rows(X);
+    const RowMatrixXd X = posed_shape();
     const RowMatrixXd N = vertex_normals(X, ttris);
     const double flip = N.col(2).sum() < -0.1 * N.col(2).cwiseAbs().sum() ? -1.0 : 1.0;
     const double max_d = std::max(opt.max_distance_end_mm, opt.max_distance_start_mm * std::pow(0.75, it)) * unit;
@@ -136,9 +139,7 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
     fit.pose = fit.pose.then(step);
     if (angle < 1e-7 && dx.segment<3>(3).norm() < 1e-6 && dx.tail(K).norm() < 1e-5) break;
   }
-  const Eigen::VectorXd shape_flat =
-      prior.mean.reshaped<Eigen::RowMajor>().transpose() + prior.modes.transpose() * fit.weights;
-  fit.vertices = fit.pose.apply_rows(Eigen::Map<const RowMatrixXd>(shape_flat.data(), n, 3));
+  fit.vertices = posed_shape();
   return fit;
 }
 
