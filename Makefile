@@ -78,7 +78,7 @@ bench: build
 bench-scan-model: build
 	$(PYTHON) bench/bench_scan_model.py --write-docs
 
-# Registration against the ground truth and the models it gives (12 subjects, about 20 minutes).
+# Registration against the ground truth and the models it gives (12 subjects, about 45 minutes).
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 

@@ -1,8 +1,9 @@
 """Registration accuracy against make_face_db.py's ground truth, and what it costs the model.
 
 Makes a scan database and the mesh database of the same faces (same seed), registers every scan
-on its own, tracked from the subject's neutral, and tracked from a neutral registered with a shape
-prior (the first --prior-modes of ICT-FaceKit's identity modes), and measures over the face vertices the scan
+on its own, tracked from the subject's neutral, tracked from a neutral registered with a shape
+prior (the first --prior-modes of ICT-FaceKit's identity modes), and tracked from that neutral
+fitting ICT-FaceKit's 53 expression blendshapes first, and measures over the face vertices the scan
 covers: the position error of each registered vertex, and the error of each expression's motion
 from the neutral. Then, leaving each subject out in turn, it builds models from the true meshes,
 from the independently registered scans and from the tracked ones (each way), and compares their generation
@@ -29,11 +30,13 @@ from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.model import build_model  # noqa: E402
 from hyojo.core.registration import in_start_frame, read_landmarks, register_files, tracking_options  # noqa: E402
-from hyojo.core.shape_prior import read_shape_prior  # noqa: E402
+from hyojo.core.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
 
 FACE_END = 9409       # the ICT face region (vertices 0..9408)
 COVERED_MM = 2.0      # a true vertex counts when a scan point is this close: the scan saw it
-MODES = ("independent", "tracked", "prior")   # prior: tracked from a neutral fitted with the shape prior
+# prior: tracked from a neutral fitted with the shape prior; blendshapes: the same, fitting the
+# template's expression blendshapes before each tracked scan
+MODES = ("independent", "tracked", "prior", "blendshapes")
 ICT_MODEL = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), os.pardir, "shared", "corpus",
                          "ict_face_model.npz")
 
@@ -49,7 +52,7 @@ def covered(scan, truth):
     return d <= COVERED_MM
 
 
-def register_all(db, subjects, template, template_landmarks, prior):
+def register_all(db, subjects, template, template_landmarks, prior, blendshapes):
     """Per-scan error rows and, per mode, the registered database stack in each neutral's frame."""
     rows, stacks = [], {m: {"neutrals": [], "expressions": [], "subject_of": [], "expression_of": []} for m in MODES}
     count, done = len(subjects) * (2 + len(MODES) * len(LEARNT_EXPRESSIONS)), 0
@@ -69,7 +72,7 @@ def register_all(db, subjects, template, template_landmarks, prior):
             neutrals[mode] = register_files(template, template_landmarks, path, **kwargs)
             rows.append(position_row(neutrals[mode], tn, cov_n, s, "neutral", mode, time.perf_counter() - t))
             done += 1
-        neutrals["tracked"] = neutrals["independent"]
+        neutrals["tracked"], neutrals["blendshapes"] = neutrals["independent"], neutrals["prior"]
         starts = {m: face_frame(n["vertices"], tn)[:FACE_END] for m, n in neutrals.items()}
         for mode in MODES:
             stacks[mode]["neutrals"].append(neutrals[mode]["vertices_normalized"])
@@ -81,7 +84,8 @@ def register_all(db, subjects, template, template_landmarks, prior):
                            - face_frame(tn["truth_vertices"], tn))[:FACE_END]
             for mode in MODES:
                 t = time.perf_counter()
-                options = tracking_options(neutrals[mode], path) if mode != "independent" else {}
+                options = {} if mode == "independent" else tracking_options(
+                    neutrals[mode], path, blendshapes if mode == "blendshapes" else None)
                 r = register_files(template, template_landmarks, path, **options)
                 row = position_row(r, truth, cov, s, x, mode, time.perf_counter() - t)
                 motion = face_frame(r["vertices"], truth)[:FACE_END] - starts[mode]
@@ -138,13 +142,19 @@ def report_lines(rows, models, subjects, seconds, prior_modes):
              "motion from the subject's neutral, which is what the model learns. *On its own*: the scan "
              "registered from the template; *tracked*: from the subject's registered neutral (the default); "
              "*prior*: tracked from a neutral registered with `--shape-prior` (the first %d of ICT-FaceKit's 100 "
-             "identity modes; the scans are made from all 100, so the prior cannot fit them exactly)."
+             "identity modes; the scans are made from all 100, so the prior cannot fit them exactly); "
+             "*blendshapes*: the same, fitting ICT-FaceKit's 53 expression blendshapes on the neutral before "
+             "each tracked scan (`--blendshapes`; the scans' expressions are made from these same shapes, with "
+             "jitter, asymmetry and leakage, so this column is the best case for a rig that matches the "
+             "subjects' expressions)."
              % (subjects, seconds / 60, COVERED_MM, prior_modes), "",
-             "| scan | position, on its own | position, tracked | position, prior | motion, on its own "
-             "| motion, tracked | motion, prior |", "|---|---:|---:|---:|---:|---:|---:|"]
+             "| scan | position, on its own | position, tracked | position, prior | position, blendshapes "
+             "| motion, on its own | motion, tracked | motion, prior | motion, blendshapes |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     cell = lambda x, mode, key="": "%.2f / %.2f mm" % (by(x, mode, key + "mean"), by(x, mode, key + "p95"))
-    lines.append("| neutral | %s | %s | %s | - | - | - |" % (cell("neutral", "independent"), cell("neutral", "independent"),
-                                                            cell("neutral", "prior")))
+    lines.append("| neutral | %s | %s | %s | %s | - | - | - | - |" % (
+        cell("neutral", "independent"), cell("neutral", "independent"), cell("neutral", "prior"),
+        cell("neutral", "prior")))
     for x in LEARNT_EXPRESSIONS:
         lines.append("| %s | %s |" % (x, " | ".join([cell(x, m) for m in MODES] + [cell(x, m, "motion_") for m in MODES])))
     lines += ["", "Each cell is mean / 95th percentile. Seconds per scan: %s." % ", ".join(
@@ -154,7 +164,8 @@ def report_lines(rows, models, subjects, seconds, prior_modes):
         "| model built from | q = 0 | ratio | q = 1 | ratio |", "|---|---:|---:|---:|---:|"]
     for src, label in (("truth", "the true meshes"), ("independent", "scans registered on their own"),
                        ("tracked", "scans tracked from each neutral (the default)"),
-                       ("prior", "scans tracked from each neutral, neutral fitted with the shape prior")):
+                       ("prior", "scans tracked from each neutral, neutral fitted with the shape prior"),
+                       ("blendshapes", "the same, fitting the expression blendshapes first")):
         lines.append("| %s | %.2f mm | %.2fx | %.2f mm | %.2fx |" % (
             label, models[src][0.0], models[src][0.0] / models["truth"][0.0], models[src][1.0],
             models[src][1.0] / models["truth"][1.0]))
@@ -175,9 +186,10 @@ def main():
         template = read_mesh(os.path.join(scans, "template.obj"))
         template_landmarks = read_landmarks(os.path.join(scans, "template.landmarks.json"))
         prior = read_shape_prior(ICT_MODEL, template.vertex_count, template_landmarks[2], args.prior_modes)
+        blendshapes = read_blendshapes(ICT_MODEL, template.vertex_count, template_landmarks[2])
         mesh_db = load_database(meshes)
         subjects = list(mesh_db.subjects)
-        rows, registered = register_all(scans, subjects, template, template_landmarks, prior)
+        rows, registered = register_all(scans, subjects, template, template_landmarks, prior, blendshapes)
         models = model_errors(mesh_db, scans, registered, face_region(mesh_db))
     lines = report_lines(rows, models, args.subjects, time.perf_counter() - t0, args.prior_modes)
     print("\n".join(lines))
@@ -188,4 +200,5 @@ def main():
         write_docs_section("registration accuracy", lines, doc="registration.md")
 
 
-main()
+if __name__ == "__main__":
+    main()

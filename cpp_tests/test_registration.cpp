@@ -346,3 +346,67 @@ TEST(RegisterScan, TrackingIgnoresLandmarkNoiseWhereTheSurfaceDidNotMove) {
   const RegistrationResult ungated = register_scan(tmpl, lm, tmpl, marked, off);
   EXPECT_GT((ungated.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.08f);
 }
+
+const Eigen::Vector3d kRadii(1.15, 0.85, 1.0);  // rigid motions of the start shape show on its surface
+
+TEST(RegisterScan, TrackingFitsBlendshapesFirst) {
+  // The scan is the start shape (an ellipsoid, cm) whose lower front slid down along itself, where
+  // the geometry cannot see it (like skin over an opening jaw), plus a bump on the front; both
+  // are blendshapes of the template. Fitted first, they put every vertex back where it went;
+  // without them only the landmarks say anything about the slide.
+  const Mesh tmpl = [] {
+    Mesh m = sphere(32, 64, kRadii);
+    m.vertices *= 11.f;
+    return m;
+  }();
+  Mesh scan = sphere(47, 91, kRadii);  // another topology
+  scan.vertices *= 11.f;
+  Landmarks lm = face_landmarks();
+  for (Eigen::Index k = 0; k < lm.points.rows(); ++k)  // on the surface, so they move with it
+    lm.points.row(k) /= (lm.points.row(k).array() / (11.0 * kRadii.transpose().cast<float>().array())).matrix().norm();
+  auto slide = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const Eigen::Vector3d n = p.cwiseQuotient(kRadii.cwiseProduct(kRadii)).normalized(), down = -Eigen::Vector3d::UnitY();
+    return 0.3 * std::exp(-(p - Eigen::Vector3d(0, -6, 9)).squaredNorm() / 20.0) * (down - down.dot(n) * n);
+  };
+  auto bump = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
+  };
+  const Eigen::Vector2d w(1.2, 0.7);
+  auto deform = [&](RowMatrixX3f V) {
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const Eigen::Vector3d p = V.row(i).transpose().cast<double>();
+      V.row(i) = (p + w[0] * slide(p) + w[1] * bump(p)).transpose().cast<float>();
+    }
+    return V;
+  };
+  scan.vertices = deform(scan.vertices);
+  Landmarks moved = lm;
+  moved.points = deform(lm.points);
+  const RowMatrixX3f truth = deform(tmpl.vertices);
+
+  RegistrationOptions o;
+  o.nicp.max_normal_angle_deg = 80;
+  o.initial_vertices = normalization_transform(lm, "landmarks").apply_rows(tmpl.vertices.cast<double>()).cast<float>();
+  const RegistrationResult plain = register_scan(tmpl, lm, scan, moved, o);
+  // Only the landmarks see the slide, and they are exact here: a weak prior on the weights.
+  o.expression_prior_options.prior_weight = 0.01;
+  o.expression_modes.resize(2, 3 * tmpl.vertex_count());
+  for (int i = 0; i < tmpl.vertex_count(); ++i) {
+    const Eigen::Vector3d p = tmpl.vertices.row(i).transpose().cast<double>();
+    o.expression_modes.row(0).segment<3>(3 * i) = slide(p).transpose();
+    o.expression_modes.row(1).segment<3>(3 * i) = bump(p).transpose();
+  }
+  const RegistrationResult fitted = register_scan(tmpl, lm, scan, moved, o);
+  ASSERT_EQ(fitted.expression_weights.size(), 2);
+  // The bump shows on the surface; the slide shares its landmarks with the pose, so only its sign
+  // and rough size are pinned down (the ICP after the fit does the rest).
+  EXPECT_NEAR(fitted.expression_weights[1], w[1], 0.1) << fitted.expression_weights.transpose();
+  EXPECT_GT(fitted.expression_weights[0], 0.5 * w[0]) << fitted.expression_weights.transpose();
+  const double fitted_error = (fitted.vertices_scan - truth).rowwise().norm().mean();
+  const double plain_error = (plain.vertices_scan - truth).rowwise().norm().mean();
+  EXPECT_LT(fitted_error, 0.02) << fitted_error;  // 0.2 mm
+  EXPECT_GT(plain_error, 3 * fitted_error) << plain_error;
+  EXPECT_EQ(plain.expression_weights.size(), 0);
+  o.expression_modes.conservativeResize(2, 30);
+  EXPECT_THROW(register_scan(tmpl, lm, scan, moved, o), Error);
+}

@@ -37,26 +37,28 @@ def bpy_path(path):
 
 
 def build_model(db_dir, progress=None, template=None, template_landmarks=None, skip_failed=False,
-                on_scan=None, shape_prior=None, shape_prior_modes=None, **options):
+                on_scan=None, shape_prior=None, shape_prior_modes=None, blendshapes=None, **options):
     """Build a model from a database folder (see hyojo.core.model.build_model for the options).
     A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
     the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`)
-    if given; `on_scan(subject, expression, error_or_None)` hears about every scan."""
+    if given, and with the template's expression `blendshapes` (an .npz) fitted before each tracked
+    scan; `on_scan(subject, expression, error_or_None)` hears about every scan."""
     from .core.model import build_model as build_from_database
     from .core.progress import scaled
     root = bpy_path(db_dir)
     template, template_landmarks = _scan_template(root, template, template_landmarks)
     if template is None:
-        if shape_prior:
-            raise HyojoError("%s: a shape prior is for registering raw scans; this database needs no registration"
-                             % root)
+        if shape_prior or blendshapes:
+            raise HyojoError("%s: a %s is for registering raw scans; this database needs no registration"
+                             % (root, "shape prior" if shape_prior else "blendshape file"))
         model, _db = build_model_from_folder(root, progress=progress, **options)
         return model
     from .core.registration import register_database
     db, reports, failures = register_database(root, template, template_landmarks,
                                               progress=scaled(progress, 0.0, 0.9), skip_failed=skip_failed,
                                               shape_prior=bpy_path(shape_prior) if shape_prior else None,
-                                              shape_prior_modes=shape_prior_modes)
+                                              shape_prior_modes=shape_prior_modes,
+                                              blendshapes=bpy_path(blendshapes) if blendshapes else None)
     if on_scan:
         for key in reports:
             on_scan(key[0], key[1], None)

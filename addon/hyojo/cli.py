@@ -35,7 +35,8 @@ def cmd_build_model(args):
         db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
                                                   progress=ProgressLine("build-model: registering"),
                                                   skip_failed=args.skip_failed, shape_prior=args.shape_prior,
-                                                  shape_prior_modes=args.shape_prior_modes)
+                                                  shape_prior_modes=args.shape_prior_modes,
+                                                  blendshapes=args.blendshapes)
         for (subject, expression), error in sorted(failures.items()):
             sys.stderr.write("build-model: skipped %s/%s: %s\n" % (subject, expression, error))
         mean = np.mean([r["mean_distance_mm"] for r in reports.values()])
@@ -43,8 +44,9 @@ def cmd_build_model(args):
                          % (len(reports), mean))
         model = build_model(db, progress=progress, **options)
     else:
-        if args.shape_prior:
-            raise HyojoError("--shape-prior is for registering raw scans: it needs --template and --template-landmarks")
+        if args.shape_prior or args.blendshapes:
+            raise HyojoError("--%s is for registering raw scans: it needs --template and --template-landmarks"
+                             % ("shape-prior" if args.shape_prior else "blendshapes"))
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):
@@ -68,9 +70,16 @@ def cmd_register(args):
         prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes)
     elif args.shape_prior_modes:
         raise HyojoError("--shape-prior-modes goes with --shape-prior")
+    blendshapes = None
+    if args.blendshapes:
+        if not args.neutral_scan:
+            raise HyojoError("--blendshapes is fitted while tracking: it needs --neutral-scan")
+        from .core.shape_prior import read_blendshapes
+        blendshapes = read_blendshapes(args.blendshapes, template.vertex_count, template_landmarks[2])
     if args.neutral_scan:
         result, _neutral = register_tracked(template, template_landmarks, args.scan, args.landmarks, args.neutral_scan,
-                                            args.neutral_landmarks, progress=ProgressLine("register"), shape_prior=prior)
+                                            args.neutral_landmarks, progress=ProgressLine("register"), shape_prior=prior,
+                                            blendshapes=blendshapes)
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_in_neutral_frame"]
     else:
         if args.neutral_landmarks:
@@ -80,6 +89,9 @@ def cmd_register(args):
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
     write_mesh(args.out, vertices, template.face_offsets, template.face_indices, result["colors"])
     report = dict(result["report"], frame=args.frame, out=os.path.abspath(args.out))
+    if blendshapes is not None:
+        report["blendshape_weights"] = {name: round(float(w), 4)
+                                        for name, w in zip(blendshapes.names, result["expression_weights"])}
     if args.report:
         _write_json(report, args.report)
     sys.stderr.write("register: wrote %s (mean distance to the scan %.3f mm, landmarks %.2f mm, unmatched %.1f%%)\n"
@@ -258,11 +270,14 @@ def cmd_evaluate(args):
     sys.stderr.write("evaluate: wrote %s (report.json, plots)\n" % summary)
 
 
-def _add_shape_prior_arguments(parser):
+def _add_prior_arguments(parser):
     parser.add_argument("--shape-prior", metavar="PRIOR.npz",
                         help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
                              "before the ICP: less sliding on the neck, cheeks and forehead")
     parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
+    parser.add_argument("--blendshapes", metavar="SHAPES.npz",
+                        help="the template's expression blendshapes (e.g. ICT-FaceKit's 53), fitted on the "
+                             "subject's neutral before each tracked scan: truer lip, jaw and cheek motion")
 
 
 def make_parser():
@@ -285,7 +300,7 @@ def make_parser():
     b.add_argument("--template", help="register raw scans onto this template mesh first")
     b.add_argument("--template-landmarks", help="the template's landmarks")
     b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
-    _add_shape_prior_arguments(b)
+    _add_prior_arguments(b)
     b.add_argument("--quiet", action="store_true", help="no progress lines")
     b.set_defaults(run=cmd_build_model)
 
@@ -324,7 +339,7 @@ def make_parser():
                                            "tracked from it (steadier expression motion)")
     rg.add_argument("--neutral-landmarks", help="its landmarks (default: NEUTRAL.landmarks.json)")
     rg.add_argument("--report", help="write the residual report as JSON")
-    _add_shape_prior_arguments(rg)
+    _add_prior_arguments(rg)
     rg.set_defaults(run=cmd_register)
 
     sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")

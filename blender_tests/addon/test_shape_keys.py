@@ -213,18 +213,22 @@ def test_scan_database_is_registered_and_marked(scene, scan_db_dir, tmp_path):
     assert (tmp_path / "scan.hyojo").exists() and s.model_subjects == 3
 
 
-def test_bad_shape_prior_is_named_and_nothing_is_written(scene, scan_db_dir, tmp_path):
-    """Build Model on a scan database with a shape prior of the wrong topology: the error names the
-    prior file, no scan is marked and no model file appears."""
-    import numpy as np
-    prior = tmp_path / "wrong_topology.npz"
-    np.savez(prior, neutral=np.zeros((10, 3), np.float32), identity_modes=np.zeros((2, 10, 3), np.float32))
+@pytest.mark.parametrize("field, arrays", [
+    ("shape_prior", {"neutral": (10, 3), "identity_modes": (2, 10, 3)}),
+    ("blendshapes", {"expression_deltas": (4, 10, 3)}),
+])
+def test_bad_prior_file_is_named_and_nothing_is_written(scene, scan_db_dir, tmp_path, field, arrays):
+    """Build Model on a scan database with a shape prior or blendshapes of the wrong topology: the
+    error names the file, no scan is marked and no model file appears."""
+    bad = tmp_path / ("wrong_topology_%s.npz" % field)
+    np.savez(bad, **{name: np.zeros(shape, np.float32) for name, shape in arrays.items()})
     s = scene.hyojo
     s.database_dir = scan_db_dir
     s.model_path = str(tmp_path / "prior.hyojo")
-    s.shape_prior = str(prior)
+    s.shape_prior = s.blendshapes = ""
+    setattr(s, field, str(bad))
     assert bpy.ops.hyojo.scan_database() == {"FINISHED"}
     before = [row.present for row in s.database_rows]
-    with pytest.raises(RuntimeError, match="wrong_topology.npz"):
+    with pytest.raises(RuntimeError, match=bad.name):
         bpy.ops.hyojo.build_model()
     assert [row.present for row in s.database_rows] == before and not (tmp_path / "prior.hyojo").exists()

@@ -1,12 +1,14 @@
 """Renders the registration figure for docs/registration.md from a make_face_db.py scan database:
 the raw scan, the template fitted to it (colours sampled from the scan), the distance of every
 fitted vertex to the ground truth without and with a shape prior, and the error of the
-expression's motion from the neutral (what a model learns) when the scan is registered on its own
-and when it is tracked from the subject's neutral.
+expression's motion from the neutral (what a model learns) when the scan is registered on its own,
+when it is tracked from the subject's neutral, and when the template's blendshapes are fitted on
+the neutral first.
 
 blender -b --factory-startup --python docs/tools/render_registration.py -- \
     --db SCANS --subject s000 --expression a --out docs/images/registration.png \
-    [--shape-prior ../shared/corpus/ict_face_model.npz --shape-prior-modes 30]
+    [--shape-prior ../shared/corpus/ict_face_model.npz --shape-prior-modes 30] \
+    [--blendshapes ../shared/corpus/ict_face_model.npz]
 """
 import argparse
 import math
@@ -20,7 +22,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from hyojo.blender import mesh_arrays  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.registration import read_landmarks, register_files, tracking_options  # noqa: E402
-from hyojo.core.shape_prior import read_shape_prior  # noqa: E402
+from hyojo.core.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
 
 FACE_END = 9409  # the ICT face region (vertices 0..9408); the rest is head, neck and mouth socket
 ICT_MODEL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "corpus",
@@ -55,6 +57,7 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--shape-prior", default=ICT_MODEL)
     ap.add_argument("--shape-prior-modes", type=int, default=30)
+    ap.add_argument("--blendshapes", default=ICT_MODEL)
     args = ap.parse_args(argv)
     template = read_mesh(os.path.join(args.db, "template.obj"))
     template_landmarks = read_landmarks(os.path.join(args.db, "template.landmarks.json"))
@@ -72,6 +75,9 @@ def main():
     prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes)
     neutral_prior = register_files(template, template_landmarks, neutral_path, shape_prior=prior)
     tracked_prior = register_files(template, template_landmarks, scan_path, **tracking_options(neutral_prior, scan_path))
+    blendshapes = read_blendshapes(args.blendshapes, template.vertex_count, template_landmarks[2])
+    rigged = register_files(template, template_landmarks, scan_path,
+                            **tracking_options(neutral, scan_path, blendshapes))
     mm = 10.0 if tracked["report"]["scan_units"] == "cm" else 1.0
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -96,18 +102,18 @@ def main():
         print("position error (%s): mean %.2f mm, p95 %.2f mm over the face region"
               % (label, error.mean(), np.percentile(error, 95)))
         panels.append(("position " + label, result["vertices_normalized"][face], offsets, indices, heat(error)))
-    for label, result in (("alone", alone), ("tracked", tracked)):
+    for label, result in (("alone", alone), ("tracked", tracked), ("blendshapes", rigged)):
         motion = face_frame(result["vertices"], truth)[face] - start
         e = np.linalg.norm(motion - true_motion, axis=1)
         print("motion error (%s): mean %.2f mm, p95 %.2f mm over the face region" % (label, e.mean(), np.percentile(e, 95)))
         panels.append(("motion " + label, result["vertices_normalized"][face], offsets, indices, heat(e)))
     for k, (label, v, fo_, fi_, colors) in enumerate(panels):
-        add(label, v, fo_, fi_, colors, (k - 2.5) * 24.0)
+        add(label, v, fo_, fi_, colors, (k - (len(panels) - 1) / 2) * 24.0)
 
     scene = bpy.context.scene
     cam_data = bpy.data.cameras.new("camera")
     cam_data.type = "ORTHO"
-    cam_data.ortho_scale = 148.0
+    cam_data.ortho_scale = 24.0 * len(panels) + 4.0
     cam = bpy.data.objects.new("camera", cam_data)
     cam.location = (0, -200, -3)
     cam.rotation_euler = (math.pi / 2, 0, 0)
@@ -116,7 +122,7 @@ def main():
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.display.shading.light = "STUDIO"
     scene.display.shading.color_type = "VERTEX"
-    scene.render.resolution_x, scene.render.resolution_y = 1800, 400
+    scene.render.resolution_x, scene.render.resolution_y = 300 * len(panels), 400
     scene.world = bpy.data.worlds.new("world")
     scene.render.filepath = os.path.abspath(args.out)
     bpy.ops.render.render(write_still=True)

@@ -92,7 +92,8 @@ void bind_registration(py::module_& m) {
          double max_normal_angle_deg, double translation_weight, bool coarse_tps, bool surface_warp, double tps_regularization_mm,
          double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool point_to_plane,
          const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, double track_static_surface_mm, const py::object& shape_prior_mean, const py::object& shape_prior_modes,
-         double shape_prior_weight, double shape_prior_landmark_weight, const py::object& progress) {
+         double shape_prior_weight, double shape_prior_landmark_weight, const py::object& expression_modes,
+         double expression_prior_weight, const py::object& progress) {
         Mesh tmesh = mesh_from(tv, tfo, tfi, "template");
         Mesh smesh = mesh_from(sv, sfo, sfi, "scan");
         if (!scol.is_none()) smesh.colors = view_rows(scol.cast<CArray<float>>(), 3, "scan: colors");
@@ -130,6 +131,11 @@ void bind_registration(py::module_& m) {
           o.shape_prior_options.prior_weight = shape_prior_weight;
           o.shape_prior_options.landmark_weight = shape_prior_landmark_weight;
         }
+        if (!expression_modes.is_none()) {
+          o.expression_modes = view_rows(expression_modes.cast<CArray<float>>(), 3 * tmesh.vertex_count(),
+                                         "expression blendshapes").cast<double>();
+          o.expression_prior_options.prior_weight = expression_prior_weight;
+        }
         ProgressFn fn;
         if (!progress.is_none()) {
           py::function f = progress.cast<py::function>();
@@ -157,6 +163,8 @@ void bind_registration(py::module_& m) {
         out["initial_alignment"] = similarity_dict(r.initial_alignment);
         const py::ssize_t k = r.shape_prior_weights.size();
         out["shape_prior_weights"] = k ? py::object(to_numpy(std::move(r.shape_prior_weights), {k})) : py::none();
+        const py::ssize_t ke = r.expression_weights.size();
+        out["expression_weights"] = ke ? py::object(to_numpy(std::move(r.expression_weights), {ke})) : py::none();
         const auto& rep = r.report;
         py::dict d;
         d["mean_distance_mm"] = rep.mean_distance_mm;
@@ -193,12 +201,15 @@ void bind_registration(py::module_& m) {
       py::arg("track_static_surface_mm") = RegistrationOptions{}.track_static_surface_mm,
       py::arg("shape_prior_mean") = py::none(), py::arg("shape_prior_modes") = py::none(),
       py::arg("shape_prior_weight") = ShapePriorOptions{}.prior_weight,
-      py::arg("shape_prior_landmark_weight") = ShapePriorOptions{}.landmark_weight, py::arg("progress") = py::none(),
+      py::arg("shape_prior_landmark_weight") = ShapePriorOptions{}.landmark_weight,
+      py::arg("expression_modes") = py::none(), py::arg("expression_prior_weight") = ShapePriorOptions{}.prior_weight,
+      py::arg("progress") = py::none(),
       "Register the template to a scan (landmark frame, thin-plate spline, non-rigid ICP). Returns dict "
       "vertices (scan frame), vertices_normalized, colors (or None), matched (bool), scan_to_normalized, "
       "template_to_normalized, report (distances in mm). initial_vertices (N,3): start shape in the scan's "
       "normalised frame and units (e.g. vertices_normalized of the subject's registered neutral). shape_prior_mean "
       "(N,3) and shape_prior_modes (K,N,3) or (K,3N): identity modes in the template's frame and units, fitted "
-      "first (shape_prior_weights returns the weights). Empty schedules keep the defaults; units '' = "
+      "first (shape_prior_weights returns the weights). expression_modes (K,N,3) or (K,3N): the template's "
+      "blendshape deltas, fitted first while tracking (expression_weights). Empty schedules keep the defaults; units '' = "
       "from the landmarks (detected).");
 }

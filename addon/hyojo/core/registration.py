@@ -13,7 +13,7 @@ from .database import Database, landmarks_file_for, scan_database_folder
 from .errors import HyojoError, native_call
 from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from .meshio import Mesh, read_mesh
-from .shape_prior import ShapePrior, read_shape_prior
+from .shape_prior import Blendshapes, ShapePrior, read_blendshapes, read_shape_prior
 from .units import MM_PER_UNIT
 
 
@@ -67,13 +67,17 @@ def _units_of(scan_path):
         return ""  # register_files reports it with the scan's name
 
 
-def tracking_options(neutral_result, scan_path):
-    """register_files options that start a scan of the same subject from its registered neutral."""
+def tracking_options(neutral_result, scan_path, blendshapes=None):
+    """register_files options that start a scan of the same subject from its registered neutral
+    (and fit the template's `blendshapes`, a Blendshapes, on it first)."""
     start = neutral_result["vertices_normalized"]
     unit_from, unit_to = neutral_result["report"]["scan_units"], _units_of(scan_path)
     if unit_from in MM_PER_UNIT and unit_to in MM_PER_UNIT:
         start = start * np.float32(MM_PER_UNIT[unit_from] / MM_PER_UNIT[unit_to])
-    return {"initial_vertices": np.ascontiguousarray(start, np.float32)}
+    options = {"initial_vertices": np.ascontiguousarray(start, np.float32)}
+    if blendshapes is not None:
+        options.update(blendshapes.native_options())
+    return options
 
 
 def in_start_frame(result):
@@ -82,20 +86,21 @@ def in_start_frame(result):
 
 
 def register_tracked(template, template_landmarks, scan_path, landmarks_path, neutral_path, neutral_landmarks_path=None,
-                     progress=None, shape_prior=None):
-    """Register the subject's neutral scan, then `scan_path` starting from it. Returns (result,
-    neutral result); result["vertices_in_neutral_frame"] is the scan in the neutral's normalised frame."""
+                     progress=None, shape_prior=None, blendshapes=None):
+    """Register the subject's neutral scan, then `scan_path` starting from it (fitting the template's
+    `blendshapes` first, when given). Returns (result, neutral result);
+    result["vertices_in_neutral_frame"] is the scan in the neutral's normalised frame."""
     from .progress import scaled
     neutral = register_files(template, template_landmarks, neutral_path, neutral_landmarks_path,
                              progress=scaled(progress, 0.0, 0.5), shape_prior=shape_prior)
     result = register_files(template, template_landmarks, scan_path, landmarks_path, progress=scaled(progress, 0.5, 1.0),
-                            **tracking_options(neutral, scan_path))
+                            **tracking_options(neutral, scan_path, blendshapes))
     result["vertices_in_neutral_frame"] = in_start_frame(result)
     return result, neutral
 
 
 def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True,
-                      shape_prior=None, shape_prior_modes=None):
+                      shape_prior=None, shape_prior_modes=None, blendshapes=None):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
     failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
 
@@ -104,11 +109,17 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     then fitted. Their results are put in the neutral's frame, so an expression's displacement
     carries neither the landmark frame's noise nor the neutral's sliding on the template.
     `shape_prior`: a path to a prior .npz (core.shape_prior; its first `shape_prior_modes` modes) or
-    a ShapePrior, fitted to every scan that does not start from its neutral. One scan at a time: each registration already runs on all cores (OpenMP)."""
+    a ShapePrior, fitted to every scan that does not start from its neutral. `blendshapes`: a path to
+    the template's expression blendshapes (core.shape_prior.read_blendshapes) or a Blendshapes, fitted
+    on the neutral first whenever a scan is tracked. One scan at a time: each registration already runs on all cores (OpenMP)."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
     if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
         shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2], shape_prior_modes)
+    if blendshapes is not None and not track:
+        raise HyojoError("blendshapes are fitted on each subject's neutral while tracking; they need track=True")
+    if blendshapes is not None and not isinstance(blendshapes, Blendshapes):
+        blendshapes = read_blendshapes(blendshapes, template.vertex_count, template_landmarks[2])
     subjects, files = scan_database_folder(root)
     keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
     results, failures, reports, in_neutral_frame = {}, {}, {}, {}
@@ -121,7 +132,7 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
                 continue
             options = {}
             if track and expression != "neutral" and neutral is not None:
-                options = tracking_options(neutral, files[key])
+                options = tracking_options(neutral, files[key], blendshapes)
             error = None
             if track and expression != "neutral" and neutral is None and (subject, "neutral") in failures:
                 error = "not registered: the neutral scan of %s failed" % subject

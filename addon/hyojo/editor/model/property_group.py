@@ -24,6 +24,11 @@ class HyojoSceneSettings(bpy.types.PropertyGroup):
                                                       "sliding on the neck, cheeks and forehead")
     shape_prior_modes: bpy.props.IntProperty(name="Prior Modes", default=0, min=0,
                                              description="Use the prior's first N modes; 0 uses all")
+    blendshapes: bpy.props.StringProperty(name="Blendshapes", subtype="FILE_PATH",
+                                          description="Optional .npz of the template's expression blendshapes "
+                                                      "(e.g. ICT-FaceKit's 53), fitted on each subject's neutral "
+                                                      "before its expressions are tracked: truer lip, jaw and "
+                                                      "cheek motion")
     skip_failed: bpy.props.BoolProperty(name="Skip Failed Scans", default=False,
                                         description="Build from the scans that registered instead of stopping")
     model_path: bpy.props.StringProperty(name="Model File", subtype="FILE_PATH", default="//face.hyojo",

@@ -316,18 +316,23 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
                   std::to_string(tmesh.vertex_count()) + " vertices");
     check_finite(opt.initial_vertices, "initial_vertices");
   }
+  if (opt.expression_modes.rows() != 0) {
+    if (opt.expression_modes.cols() != 3 * static_cast<Eigen::Index>(tmesh.vertex_count()))
+      throw Error("expression blendshapes: " + std::to_string(opt.expression_modes.cols() / 3) +
+                  " vertices but the template has " + std::to_string(tmesh.vertex_count()));
+    if (!opt.expression_modes.allFinite()) throw Error("expression blendshapes: values are not finite");
+  }
   RowMatrixXd TV = has_initial ? RowMatrixXd(opt.initial_vertices.cast<double>() * c) : TV0;
   const RowMatrixXd SV = Ts.apply_rows(smesh.vertices.cast<double>());
   std::unique_ptr<ScanSurface> surface;  // built once while tracking (alignment and motion gate)
   if (has_initial) surface = std::make_unique<ScanSurface>(SV, smesh, "scan");
+  Similarity alignment;  // of the start shape, internal frame
   if (has_initial && opt.align_initial) {
     report(progress, 0.01, "rigid alignment");
     const int data_n = opt.data_vertex_count < 0 ? static_cast<int>(TV.rows())
                                                  : std::min(static_cast<int>(TV.rows()), opt.data_vertex_count);
-    const Similarity a = rigid_align(TV, triangles_of(tmesh, tmesh.vertex_count(), "template"), *surface, data_n);
-    TV = a.apply_rows(TV);
-    res.initial_alignment = a;
-    res.initial_alignment.t /= c;  // internal centimetres -> the scan's normalised units
+    alignment = rigid_align(TV, triangles_of(tmesh, tmesh.vertex_count(), "template"), *surface, data_n);
+    TV = alignment.apply_rows(TV);
   }
 
   // Landmarks named in both files.
@@ -359,6 +364,22 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     TV = fit.vertices;
     res.shape_prior_weights = fit.weights;
   }
+  // Tracking with the template's blendshapes: their weights and the pose fitted on the start shape.
+  if (has_initial && opt.expression_modes.rows() != 0) {
+    report(progress, 0.015, "expression blendshapes");
+    ShapePrior blendshapes;
+    blendshapes.mean = RowMatrixXd::Zero(TV.rows(), 3);
+    blendshapes.modes = opt.expression_modes;
+    blendshapes = blendshapes.transformed(Tt.then(alignment));  // the deltas rotate and scale with the face
+    blendshapes.mean = TV;
+    const ShapePriorFit fit = fit_shape_prior(blendshapes, tmesh, SV, smesh, anchor_vertex, sl,
+                                              opt.expression_prior_options, 10.0, opt.data_vertex_count);
+    TV = fit.vertices;
+    alignment = alignment.then(fit.pose);
+    res.expression_weights = fit.weights;
+  }
+  res.initial_alignment = alignment;
+  res.initial_alignment.t /= c;  // internal centimetres -> the scan's normalised units
   const bool from_start_shape = has_initial || use_prior;
   // On a start shape each landmark keeps its offset from its vertex.
   if (from_start_shape)

@@ -68,6 +68,13 @@ struct RegistrationOptions {
   // like a start shape (surface warp with the garrote and fading, then the ICP).
   ShapePrior shape_prior;
   ShapePriorOptions shape_prior_options;
+  // Optional expression blendshapes of the template: K x 3V deltas from its neutral (template
+  // frame and units, row layout of ShapePrior::modes), e.g. ICT-FaceKit's 53 or an ARKit rig.
+  // While tracking, their weights are fitted with the pose on the re-posed start shape first, so
+  // the motion they explain comes with its sideways part, which the surface alone cannot show
+  // (lips, jaw, cheeks); the tracking then goes on from that fit.
+  RowMatrixXd expression_modes;
+  ShapePriorOptions expression_prior_options;
 };
 
 struct RegistrationReport {
@@ -89,6 +96,7 @@ struct RegistrationResult {
   // its inverse puts the result in the start shape's frame, e.g. the subject's neutral.
   Similarity initial_alignment;
   Eigen::VectorXd shape_prior_weights;  // the fitted prior's weights (empty without a prior)
+  Eigen::VectorXd expression_weights;   // the fitted blendshape weights (empty without them)
   RegistrationReport report;
 };
 
