@@ -26,8 +26,7 @@ def cmd_build_model(args):
     progress = None if args.quiet else ProgressLine("build-model")
     options = dict(method=args.method, components=args.components, variance=args.variance, C=args.C,
                    gamma=args.gamma, delta=args.delta)
-    if args.shape_prior_modes and not args.shape_prior:
-        raise HyojoError("--shape-prior-modes goes with --shape-prior")
+    _check_prior_arguments(args)
     if args.template or args.template_landmarks:
         if not (args.template and args.template_landmarks):
             raise HyojoError("--template and --template-landmarks go together")
@@ -36,6 +35,7 @@ def cmd_build_model(args):
                                                   progress=ProgressLine("build-model: registering"),
                                                   skip_failed=args.skip_failed, shape_prior=args.shape_prior,
                                                   shape_prior_modes=args.shape_prior_modes,
+                                                  shape_prior_weight=args.shape_prior_weight,
                                                   blendshapes=args.blendshapes)
         for (subject, expression), error in sorted(failures.items()):
             sys.stderr.write("build-model: skipped %s/%s: %s\n" % (subject, expression, error))
@@ -64,12 +64,12 @@ def cmd_register(args):
     from .core.registration import read_landmarks, register_files, register_tracked
     template = read_mesh(args.template)
     template_landmarks = read_landmarks(args.template_landmarks)
+    _check_prior_arguments(args)
     prior = None
     if args.shape_prior:
         from .core.shape_prior import read_shape_prior
-        prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes)
-    elif args.shape_prior_modes:
-        raise HyojoError("--shape-prior-modes goes with --shape-prior")
+        prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes,
+                                 args.shape_prior_weight)
     blendshapes = None
     if args.blendshapes:
         if not args.neutral_scan:
@@ -270,11 +270,20 @@ def cmd_evaluate(args):
     sys.stderr.write("evaluate: wrote %s (report.json, plots)\n" % summary)
 
 
+def _check_prior_arguments(args):
+    for flag in ("shape_prior_modes", "shape_prior_weight"):
+        if getattr(args, flag) is not None and not args.shape_prior:
+            raise HyojoError("--%s goes with --shape-prior" % flag.replace("_", "-"))
+
+
 def _add_prior_arguments(parser):
     parser.add_argument("--shape-prior", metavar="PRIOR.npz",
                         help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
                              "before the ICP: less sliding on the neck, cheeks and forehead")
     parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
+    parser.add_argument("--shape-prior-weight", type=float, metavar="W",
+                        help="how tightly the prior's weights are held to their spread (default 1; lower, e.g. 0.1, "
+                             "lets a model that spans your subjects follow the scan more closely)")
     parser.add_argument("--blendshapes", metavar="SHAPES.npz",
                         help="the template's expression blendshapes (e.g. ICT-FaceKit's 53), fitted on the "
                              "subject's neutral before each tracked scan: truer lip, jaw and cheek motion")

@@ -39,10 +39,16 @@ def test_prior_reduces_the_neutrals_sliding(scan_db_dir, template):
     plain = register_files(mesh, landmarks, path)
     with_prior = register_files(mesh, landmarks, path, shape_prior=prior)
     (m0, p0), (m1, p1) = _error_vs_truth(plain, path), _error_vs_truth(with_prior, path)
-    assert m1 < 0.75 * m0 and p1 < 0.75 * p0, (m0, p0, m1, p1)
-    assert m1 < 1.0, m1
+    # measured 1.31 / 3.30 mm plain, 0.61 / 1.36 mm with the prior (0.73 / 1.54 when the landmark
+    # noise also warped the fitted face)
+    assert m1 < 0.55 * m0 and p1 < 0.5 * p0, (m0, p0, m1, p1)
+    assert m1 < 0.7, m1
     assert with_prior["shape_prior_weights"].shape == (PRIOR_MODES,) and plain["shape_prior_weights"] is None
     assert with_prior["report"]["mean_distance_mm"] < 0.2  # still on the scan
+    # a lower prior weight lets the weights stray further from the mean face
+    loose = read_shape_prior(ICT_MODEL, mesh.vertex_count, landmarks[2], PRIOR_MODES, weight=0.01)
+    loose_weights = register_files(mesh, landmarks, path, shape_prior=loose)["shape_prior_weights"]
+    assert np.linalg.norm(loose_weights) > 1.1 * np.linalg.norm(with_prior["shape_prior_weights"])
 
 
 def _write_prior(path, mean, modes, **extra):
@@ -58,6 +64,8 @@ def test_reader_checks_and_converts(tmp_path):
     assert np.allclose(prior.modes[1], 20.0)  # sd 2, cm -> mm
     flat = read_shape_prior(_write_prior(tmp_path / "f.npz", mean, modes.reshape(4, 15)), 5)
     assert flat.modes.shape == (4, 5, 3)
+    assert prior.native_options()["shape_prior_weight"] == 1.0
+    assert read_shape_prior(good, 5, weight=0.1).native_options()["shape_prior_weight"] == 0.1
     cases = {
         "has 5 vertices but the template has 6": (good, 6, {}),
         "asked for 9 modes": (good, 5, {"modes": 9}),
@@ -65,6 +73,7 @@ def test_reader_checks_and_converts(tmp_path):
         "not found": (str(tmp_path / "missing.npz"), 5, {}),
         "NaN": (_write_prior(tmp_path / "n.npz", mean, np.full((1, 5, 3), np.nan, np.float32)), 5, {}),
         "'identity_modes' or 'modes'": (str(tmp_path / "k.npz"), 5, {}),
+        "weight must be a number above 0": (good, 5, {"weight": 0.0}),
     }
     (tmp_path / "x.json").write_text("{}")
     np.savez(tmp_path / "k.npz", neutral=mean)
@@ -83,5 +92,8 @@ def test_cli_register_with_a_prior(scan_db_dir, tmp_path, capsys):
     assert cli.main(base + ["--shape-prior", str(bad)]) == 2
     assert "small.npz" in capsys.readouterr().err and not (tmp_path / "n.obj").exists()
     assert cli.main(base + ["--shape-prior-modes", "5"]) == 2  # needs --shape-prior
-    assert cli.main(base + ["--shape-prior", ICT_MODEL, "--shape-prior-modes", "10"]) == 0
+    assert cli.main(base + ["--shape-prior-weight", "0.5"]) == 2
+    assert "--shape-prior-weight goes with --shape-prior" in capsys.readouterr().err
+    assert cli.main(base + ["--shape-prior", ICT_MODEL, "--shape-prior-modes", "10",
+                            "--shape-prior-weight", "0.5"]) == 0
     assert read_mesh(tmp_path / "n.obj").vertex_count == 13294

@@ -100,7 +100,7 @@ def register_tracked(template, template_landmarks, scan_path, landmarks_path, ne
 
 
 def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True,
-                      shape_prior=None, shape_prior_modes=None, blendshapes=None):
+                      shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
     failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
 
@@ -108,14 +108,16 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     start from it: rigidly re-posed on the scan, warped only where the landmarks clearly moved,
     then fitted. Their results are put in the neutral's frame, so an expression's displacement
     carries neither the landmark frame's noise nor the neutral's sliding on the template.
-    `shape_prior`: a path to a prior .npz (core.shape_prior; its first `shape_prior_modes` modes) or
-    a ShapePrior, fitted to every scan that does not start from its neutral. `blendshapes`: a path to
-    the template's expression blendshapes (core.shape_prior.read_blendshapes) or a Blendshapes, fitted
-    on the neutral first whenever a scan is tracked. One scan at a time: each registration already runs on all cores (OpenMP)."""
+    `shape_prior`: a path to a prior .npz (core.shape_prior; its first `shape_prior_modes` modes, held
+    with `shape_prior_weight`) or a ShapePrior, fitted to every scan that does not start from its
+    neutral. `blendshapes`: a path to the template's expression blendshapes
+    (core.shape_prior.read_blendshapes) or a Blendshapes, fitted on the neutral first whenever a scan
+    is tracked. One scan at a time: each registration already runs on all cores (OpenMP)."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
     if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
-        shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2], shape_prior_modes)
+        shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2], shape_prior_modes,
+                                       shape_prior_weight)
     if blendshapes is not None and not track:
         raise HyojoError("blendshapes are fitted on each subject's neutral while tracking; they need track=True")
     if blendshapes is not None and not isinstance(blendshapes, Blendshapes):

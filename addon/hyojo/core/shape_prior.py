@@ -30,6 +30,8 @@ class ShapePrior:
     path: str
     mean: np.ndarray    # (V, 3) float32, template units
     modes: np.ndarray   # (K, V, 3) float32, C-contiguous, template units per unit weight
+    # How tightly the weights are held to their unit spread against the scan (1: as the model says).
+    weight: float = 1.0
 
     @property
     def mode_count(self):
@@ -37,7 +39,7 @@ class ShapePrior:
 
     def native_options(self):
         """register_scan keyword arguments."""
-        return {"shape_prior_mean": self.mean, "shape_prior_modes": self.modes}
+        return {"shape_prior_mean": self.mean, "shape_prior_modes": self.modes, "shape_prior_weight": self.weight}
 
 
 @dataclass(frozen=True)
@@ -79,10 +81,14 @@ def _unit_factor(path, units, template_units):
     return MM_PER_UNIT[units] / MM_PER_UNIT[template_units]
 
 
-def read_shape_prior(path, template_vertex_count, template_units="", modes=None):
+def read_shape_prior(path, template_vertex_count, template_units="", modes=None, weight=None):
     """Reads a prior .npz for a template of `template_vertex_count` vertices in `template_units`,
-    keeping its first `modes` modes (None: all). Errors name the file and the field."""
+    keeping its first `modes` modes (None: all), held to their spread with `weight` (None: 1).
+    Errors name the file and the field."""
     path = os.fspath(path)
+    weight = 1.0 if weight is None else float(weight)
+    if not (np.isfinite(weight) and weight > 0):
+        raise HyojoError("%s: the shape prior's weight must be a number above 0, not %r" % (path, weight))
     what = "shape prior (it needs the mean shape and the identity modes)"
     with _open_npz(path, "shape prior") as data:
         mean = np.asarray(_first(data, ("neutral", "mean"), path, what), np.float64)
@@ -111,7 +117,7 @@ def read_shape_prior(path, template_vertex_count, template_units="", modes=None)
     factor = _unit_factor(path, units, template_units)
     mean, chosen = mean * factor, chosen * factor
     return ShapePrior(path=path, mean=np.ascontiguousarray(mean, np.float32),
-                      modes=np.ascontiguousarray(chosen, np.float32))
+                      modes=np.ascontiguousarray(chosen, np.float32), weight=weight)
 
 
 def read_blendshapes(path, template_vertex_count, template_units=""):

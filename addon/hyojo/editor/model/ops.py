@@ -59,6 +59,7 @@ class HYOJO_OT_build_model(bpy.types.Operator):
             model = api.build_model(s.database_dir, progress=progress, template=s.template_mesh or None,
                                     template_landmarks=s.template_landmarks or None, skip_failed=s.skip_failed,
                                     shape_prior=s.shape_prior or None, shape_prior_modes=s.shape_prior_modes or None,
+                                    shape_prior_weight=s.shape_prior_weight,
                                     blendshapes=s.blendshapes or None,
                                     on_scan=on_scan, method=s.method, components=s.components,
                                     variance=s.variance, C=s.svm_c, gamma=s.svm_gamma, delta=s.delta)

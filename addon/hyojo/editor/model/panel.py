@@ -29,6 +29,7 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
         col.prop(s, "shape_prior")
         if s.shape_prior:
             col.prop(s, "shape_prior_modes")
+            col.prop(s, "shape_prior_weight")
         col.prop(s, "blendshapes")
         col.prop(s, "skip_failed")
         if s.database_rows:

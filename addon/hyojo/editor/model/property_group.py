@@ -24,6 +24,10 @@ class HyojoSceneSettings(bpy.types.PropertyGroup):
                                                       "sliding on the neck, cheeks and forehead")
     shape_prior_modes: bpy.props.IntProperty(name="Prior Modes", default=0, min=0,
                                              description="Use the prior's first N modes; 0 uses all")
+    shape_prior_weight: bpy.props.FloatProperty(name="Prior Weight", default=1.0, min=0.001, soft_max=10.0,
+                                                description="How tightly the prior's weights are held to their "
+                                                            "spread; lower (e.g. 0.1) lets a model that spans "
+                                                            "your subjects follow the scan more closely")
     blendshapes: bpy.props.StringProperty(name="Blendshapes", subtype="FILE_PATH",
                                           description="Optional .npz of the template's expression blendshapes "
                                                       "(e.g. ICT-FaceKit's 53), fitted on each subject's neutral "

@@ -441,8 +441,9 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   for (size_t k = 0; k < ti.size(); ++k)
     anchors.push_back({anchor_vertex[k], warped_lm.row(k).transpose(), sl.row(k).transpose()});
   // Tracking: a landmark that did not clearly move holds the warped shape instead of its noisy
-  // position; one that moved pulls to where it was marked (the warp shortened its offset).
-  if (from_start_shape && opt.surface_warp)
+  // position; one that moved pulls to where it was marked (the warp shortened its offset). A
+  // fitted prior is no measured surface: there every landmark pulls, which places it better.
+  if (has_initial && opt.surface_warp)
     for (size_t k = 0; k < ti.size(); ++k)
       if (!moved[k]) anchors[k].target = warped_lm.row(k).transpose();
   const ProgressFn sub = progress ? ProgressFn([&](double f, const std::string& w) { progress(0.05 + 0.9 * f, w); })

@@ -55,10 +55,11 @@ struct RegistrationOptions {
   // the neck along with an opening jaw).
   bool align_initial = true;
   double track_decay_hops = 20;
-  // While tracking, landmark offsets shorter than this are taken as landmark noise: each offset
-  // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
-  // stay nearly whole) before it warps the shape or pulls as a landmark.
-  double track_landmark_noise_mm = 1.5;
+  // From a start shape (tracking, or a fitted shape prior), landmark offsets shorter than this are
+  // taken as landmark noise: each offset is scaled by 1 - (noise / length)^2 (non-negative
+  // garrote: small offsets vanish, large ones stay nearly whole) before it warps the shape. Hand
+  // marking is off by 1-3 mm; a warp made of that noise stays in the result as sliding.
+  double track_landmark_noise_mm = 2.5;
   // While tracking, a landmark's offset counts only where the scan's surface moved away from the
   // re-posed start shape: not at all below this median distance (within 8 mm of the landmark),
   // wholly from twice it. 0: no such test.
