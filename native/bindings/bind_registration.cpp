@@ -91,7 +91,7 @@ void bind_registration(py::module_& m) {
          std::vector<double> landmark_weight, std::vector<double> max_distance_mm, int iterations_per_stage,
          double max_normal_angle_deg, double translation_weight, bool coarse_tps, bool surface_warp, double tps_regularization_mm,
          double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool point_to_plane,
-         const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, double track_static_surface_mm, const py::object& shape_prior_mean, const py::object& shape_prior_modes,
+         const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, double prior_landmark_noise_mm, double track_static_surface_mm, const py::object& shape_prior_mean, const py::object& shape_prior_modes,
          double shape_prior_weight, double shape_prior_landmark_weight, const py::object& expression_modes,
          double expression_prior_weight, const py::object& progress) {
         Mesh tmesh = mesh_from(tv, tfo, tfi, "template");
@@ -121,6 +121,7 @@ void bind_registration(py::module_& m) {
         o.align_initial = align_initial;
         o.track_decay_hops = track_decay_hops;
         o.track_landmark_noise_mm = track_landmark_noise_mm;
+        o.prior_landmark_noise_mm = prior_landmark_noise_mm;
         o.track_static_surface_mm = track_static_surface_mm;
         if (shape_prior_mean.is_none() != shape_prior_modes.is_none())
           throw Error("shape prior: give both shape_prior_mean and shape_prior_modes");
@@ -198,6 +199,7 @@ void bind_registration(py::module_& m) {
       py::arg("align_initial") = RegistrationOptions{}.align_initial,
       py::arg("track_decay_hops") = RegistrationOptions{}.track_decay_hops,
       py::arg("track_landmark_noise_mm") = RegistrationOptions{}.track_landmark_noise_mm,
+      py::arg("prior_landmark_noise_mm") = RegistrationOptions{}.prior_landmark_noise_mm,
       py::arg("track_static_surface_mm") = RegistrationOptions{}.track_static_surface_mm,
       py::arg("shape_prior_mean") = py::none(), py::arg("shape_prior_modes") = py::none(),
       py::arg("shape_prior_weight") = ShapePriorOptions{}.prior_weight,

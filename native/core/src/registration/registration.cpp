@@ -428,7 +428,8 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
     }
     if (from_start_shape)
       for (Eigen::Index k = 0; k < residual.rows(); ++k) {
-        const double len = residual.row(k).norm(), noise = opt.track_landmark_noise_mm / 10.0;
+        const double len = residual.row(k).norm();
+        const double noise = (has_initial ? opt.track_landmark_noise_mm : opt.prior_landmark_noise_mm) / 10.0;
         residual.row(k) *= (len > noise ? 1.0 - (noise * noise) / (len * len) : 0.0) * gate[k];  // garrote
         moved[k] = len > noise && gate[k] > 0;
       }

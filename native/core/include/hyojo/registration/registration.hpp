@@ -55,11 +55,13 @@ struct RegistrationOptions {
   // the neck along with an opening jaw).
   bool align_initial = true;
   double track_decay_hops = 20;
-  // From a start shape (tracking, or a fitted shape prior), landmark offsets shorter than this are
-  // taken as landmark noise: each offset is scaled by 1 - (noise / length)^2 (non-negative
-  // garrote: small offsets vanish, large ones stay nearly whole) before it warps the shape. Hand
-  // marking is off by 1-3 mm; a warp made of that noise stays in the result as sliding.
-  double track_landmark_noise_mm = 2.5;
+  // While tracking, landmark offsets shorter than this are taken as landmark noise: each offset
+  // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
+  // stay nearly whole) before it warps the shape or pulls as a landmark.
+  double track_landmark_noise_mm = 1.5;
+  // The same on a fitted shape prior. Its offsets are mostly marking noise (1-3 mm by hand; a warp
+  // made of it stays in the result as sliding), while a tracked landmark that moved 2 mm moved.
+  double prior_landmark_noise_mm = 2.5;
   // While tracking, a landmark's offset counts only where the scan's surface moved away from the
   // re-posed start shape: not at all below this median distance (within 8 mm of the landmark),
   // wholly from twice it. 0: no such test.
