@@ -43,7 +43,8 @@ def build_model(db_dir, progress=None, template=None, template_landmarks=None, s
     A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
     the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`,
     held to their spread with `shape_prior_weight`) if given, and with the template's expression
-    `blendshapes` (an .npz) fitted before each tracked scan; `on_scan(subject, expression, error_or_None)` hears about every scan."""
+    `blendshapes` (an .npz) fitted before each tracked scan; `on_scan(subject, expression,
+    error_or_None)` hears about every scan."""
     from .core.model import build_model as build_from_database
     from .core.progress import scaled
     root = bpy_path(db_dir)
