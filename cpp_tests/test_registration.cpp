@@ -410,3 +410,51 @@ TEST(RegisterScan, TrackingFitsBlendshapesFirst) {
   o.expression_modes.conservativeResize(2, 30);
   EXPECT_THROW(register_scan(tmpl, lm, scan, moved, o), Error);
 }
+
+TEST(RegisterScan, AFittedPriorIsNotWarpedByLandmarkNoise) {
+  // The scan is the template (an ellipsoid, cm) with a bump that the shape prior has as its one
+  // mode, and four landmarks marked 2.2 mm off. The fitted prior already has the scan's shape, so
+  // those offsets are noise: the garrote keeps them from warping it.
+  const Mesh tmpl = [] {
+    Mesh m = sphere(32, 64, kRadii);
+    m.vertices *= 11.f;
+    return m;
+  }();
+  Mesh scan = sphere(47, 91, kRadii);  // another topology
+  scan.vertices *= 11.f;
+  auto bump = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
+  };
+  auto deform = [&](RowMatrixX3f V) {
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const Eigen::Vector3d p = V.row(i).transpose().cast<double>();
+      V.row(i) = (p + 0.7 * bump(p)).transpose().cast<float>();
+    }
+    return V;
+  };
+  Landmarks lm = face_landmarks();
+  for (Eigen::Index k = 0; k < lm.points.rows(); ++k)  // on the surface
+    lm.points.row(k) /= (lm.points.row(k).array() / (11.0 * kRadii.transpose().cast<float>().array())).matrix().norm();
+  scan.vertices = deform(scan.vertices);
+  Landmarks marked = lm;
+  marked.points = deform(lm.points);
+  for (const char* name : {"lm30", "lm48", "lm54", "lm08"})
+    marked.points.row(marked.find(name)) += Eigen::RowVector3f(0.2f, 0.1f, 0.f);
+  const RowMatrixX3f truth = deform(tmpl.vertices);
+
+  RegistrationOptions o;
+  o.nicp.max_normal_angle_deg = 80;
+  o.shape_prior.mean = tmpl.vertices.cast<double>();
+  o.shape_prior.modes.resize(1, 3 * tmpl.vertex_count());
+  for (int i = 0; i < tmpl.vertex_count(); ++i)
+    o.shape_prior.modes.row(0).segment<3>(3 * i) = bump(tmpl.vertices.row(i).transpose().cast<double>()).transpose();
+  const RegistrationResult kept = register_scan(tmpl, lm, scan, marked, o);
+  ASSERT_EQ(kept.shape_prior_weights.size(), 1);
+  EXPECT_NEAR(kept.shape_prior_weights[0], 0.7, 0.1);
+  RegistrationOptions warped = o;
+  warped.prior_landmark_noise_mm = 0;  // every offset warps the fitted shape
+  const RegistrationResult noisy = register_scan(tmpl, lm, scan, marked, warped);
+  const double kept_error = (kept.vertices_scan - truth).rowwise().norm().mean();
+  const double noisy_error = (noisy.vertices_scan - truth).rowwise().norm().mean();
+  EXPECT_LT(kept_error, 0.6 * noisy_error) << kept_error << " " << noisy_error;  // measured 0.05 / 0.12 cm
+}
