@@ -347,35 +347,49 @@ TEST(RegisterScan, TrackingIgnoresLandmarkNoiseWhereTheSurfaceDidNotMove) {
   EXPECT_GT((ungated.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.08f);
 }
 
+namespace {
+
 const Eigen::Vector3d kRadii(1.15, 0.85, 1.0);  // rigid motions of the start shape show on its surface
+
+// The ellipsoid (cm) the next tests deform, in a rings x segments topology.
+Mesh ellipsoid(int rings, int segments) {
+  Mesh m = sphere(rings, segments, kRadii);
+  m.vertices *= 11.f;
+  return m;
+}
+
+// face_landmarks() moved onto the ellipsoid's surface, so that they move with it.
+Landmarks landmarks_on_ellipsoid() {
+  Landmarks lm = face_landmarks();
+  for (Eigen::Index k = 0; k < lm.points.rows(); ++k)
+    lm.points.row(k) /= (lm.points.row(k).array() / (11.0 * kRadii.transpose().cast<float>().array())).matrix().norm();
+  return lm;
+}
+
+// A bump on the ellipsoid's front, as a displacement of point p.
+Eigen::Vector3d front_bump(const Eigen::Vector3d& p) {
+  return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
+}
+
+}  // namespace
 
 TEST(RegisterScan, TrackingFitsBlendshapesFirst) {
   // The scan is the start shape (an ellipsoid, cm) whose lower front slid down along itself, where
   // the geometry cannot see it (like skin over an opening jaw), plus a bump on the front; both
   // are blendshapes of the template. Fitted first, they put every vertex back where it went;
   // without them only the landmarks say anything about the slide.
-  const Mesh tmpl = [] {
-    Mesh m = sphere(32, 64, kRadii);
-    m.vertices *= 11.f;
-    return m;
-  }();
-  Mesh scan = sphere(47, 91, kRadii);  // another topology
-  scan.vertices *= 11.f;
-  Landmarks lm = face_landmarks();
-  for (Eigen::Index k = 0; k < lm.points.rows(); ++k)  // on the surface, so they move with it
-    lm.points.row(k) /= (lm.points.row(k).array() / (11.0 * kRadii.transpose().cast<float>().array())).matrix().norm();
+  const Mesh tmpl = ellipsoid(32, 64);
+  Mesh scan = ellipsoid(47, 91);  // another topology
+  const Landmarks lm = landmarks_on_ellipsoid();
   auto slide = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
     const Eigen::Vector3d n = p.cwiseQuotient(kRadii.cwiseProduct(kRadii)).normalized(), down = -Eigen::Vector3d::UnitY();
     return 0.3 * std::exp(-(p - Eigen::Vector3d(0, -6, 9)).squaredNorm() / 20.0) * (down - down.dot(n) * n);
-  };
-  auto bump = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
   };
   const Eigen::Vector2d w(1.2, 0.7);
   auto deform = [&](RowMatrixX3f V) {
     for (Eigen::Index i = 0; i < V.rows(); ++i) {
       const Eigen::Vector3d p = V.row(i).transpose().cast<double>();
-      V.row(i) = (p + w[0] * slide(p) + w[1] * bump(p)).transpose().cast<float>();
+      V.row(i) = (p + w[0] * slide(p) + w[1] * front_bump(p)).transpose().cast<float>();
     }
     return V;
   };
@@ -394,7 +408,7 @@ TEST(RegisterScan, TrackingFitsBlendshapesFirst) {
   for (int i = 0; i < tmpl.vertex_count(); ++i) {
     const Eigen::Vector3d p = tmpl.vertices.row(i).transpose().cast<double>();
     o.expression_modes.row(0).segment<3>(3 * i) = slide(p).transpose();
-    o.expression_modes.row(1).segment<3>(3 * i) = bump(p).transpose();
+    o.expression_modes.row(1).segment<3>(3 * i) = front_bump(p).transpose();
   }
   const RegistrationResult fitted = register_scan(tmpl, lm, scan, moved, o);
   ASSERT_EQ(fitted.expression_weights.size(), 2);
@@ -415,26 +429,16 @@ TEST(RegisterScan, AFittedPriorIsNotWarpedByLandmarkNoise) {
   // The scan is the template (an ellipsoid, cm) with a bump that the shape prior has as its one
   // mode, and four landmarks marked 2.2 mm off. The fitted prior already has the scan's shape, so
   // those offsets are noise: the garrote keeps them from warping it.
-  const Mesh tmpl = [] {
-    Mesh m = sphere(32, 64, kRadii);
-    m.vertices *= 11.f;
-    return m;
-  }();
-  Mesh scan = sphere(47, 91, kRadii);  // another topology
-  scan.vertices *= 11.f;
-  auto bump = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
-  };
+  const Mesh tmpl = ellipsoid(32, 64);
+  Mesh scan = ellipsoid(47, 91);  // another topology
   auto deform = [&](RowMatrixX3f V) {
     for (Eigen::Index i = 0; i < V.rows(); ++i) {
       const Eigen::Vector3d p = V.row(i).transpose().cast<double>();
-      V.row(i) = (p + 0.7 * bump(p)).transpose().cast<float>();
+      V.row(i) = (p + 0.7 * front_bump(p)).transpose().cast<float>();
     }
     return V;
   };
-  Landmarks lm = face_landmarks();
-  for (Eigen::Index k = 0; k < lm.points.rows(); ++k)  // on the surface
-    lm.points.row(k) /= (lm.points.row(k).array() / (11.0 * kRadii.transpose().cast<float>().array())).matrix().norm();
+  const Landmarks lm = landmarks_on_ellipsoid();
   scan.vertices = deform(scan.vertices);
   Landmarks marked = lm;
   marked.points = deform(lm.points);
@@ -447,7 +451,7 @@ TEST(RegisterScan, AFittedPriorIsNotWarpedByLandmarkNoise) {
   o.shape_prior.mean = tmpl.vertices.cast<double>();
   o.shape_prior.modes.resize(1, 3 * tmpl.vertex_count());
   for (int i = 0; i < tmpl.vertex_count(); ++i)
-    o.shape_prior.modes.row(0).segment<3>(3 * i) = bump(tmpl.vertices.row(i).transpose().cast<double>()).transpose();
+    o.shape_prior.modes.row(0).segment<3>(3 * i) = front_bump(tmpl.vertices.row(i).transpose().cast<double>()).transpose();
   const RegistrationResult kept = register_scan(tmpl, lm, scan, marked, o);
   ASSERT_EQ(kept.shape_prior_weights.size(), 1);
   EXPECT_NEAR(kept.shape_prior_weights[0], 0.7, 0.1);
