@@ -78,9 +78,11 @@ bench: build
 bench-scan-model: build
 	$(PYTHON) bench/bench_scan_model.py --write-docs
 
-# Registration against the ground truth and the models it gives (12 subjects, about 45 minutes).
+# Registration against the ground truth and the models it gives (12 subjects, about 45 minutes),
+# then how much a shape prior has to span (6 neutrals, 4 minutes).
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
+	$(PYTHON) bench/bench_prior_span.py --write-docs
 
 clean:
 	rm -rf $(BUILD) addon/hyojo/_native*.so
