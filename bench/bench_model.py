@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import REPO, best_of, make_face_db  # noqa: E402
+from bench_common import REPO, best_of, make_face_db, write_docs_section  # noqa: E402
 
 from hyojo import native  # noqa: E402
 from hyojo.core.database import load_database  # noqa: E402
@@ -96,43 +96,7 @@ def main():
     print(table)
     print(extra)
     if args.write_docs:
-        path = os.path.join(REPO, "docs", "benchmarks.md")
-        with open(path, "w") as f:
-            f.write(BENCH_DOC.format(machine=machine_line(), table=table, extra=extra))
-        sys.stderr.write("bench: wrote %s\n" % path)
-
-
-BENCH_DOC = """# Benchmarks
-
-`make bench` measures Hyojo's native core beside the numpy/LAPACK call a user would reach for, on
-the same data in one run, and prints the ratios (absolute times vary between machines; the ratios
-are what to compare). Times are the best of several runs.
-
-Machine: {machine}
-
-{table}
-
-{extra}
-
-How to read it:
-
-* **PCA.** Hyojo uses the snapshot method: with a few hundred samples of ~40,000 coordinates, the
-  eigenvectors of the small n x n Gram matrix give the principal components. Its cost is about one
-  Gram product (a single BLAS `ssyrk` call through Eigen's BLAS backend, OpenBLAS here) plus lifting
-  the K kept eigenvectors back to vertex space, so it is within a small factor of the bare Gram
-  product and far faster than a full SVD of the same matrix.
-* **Generation.** One expression is X + S-bar + U f for K components, computed in one blocked pass
-  written straight into the output array. It has to read the K basis rows and the mean besides
-  the face, i.e. K + 2 times the bytes that a copy of the output reads, so a ratio of about K + 2
-  to a memory copy is the floor; the rest is the Python call (a few microseconds).
-
-Building a model from a 40-subject *scan* database end to end (320 raw scans registered one at a
-time, each on both cores) takes about half an hour, so it is its own target, `make
-bench-scan-model`; its last result is the section at the end.
-
-The sections below come from `bench/bench_blender.py` (inside Blender) and
-`bench/bench_registration.py`, run by the same `make bench`.
-"""
+        write_docs_section("model bench", ["Machine: " + machine_line(), "", table, "", extra])
 
 
 if __name__ == "__main__":
