@@ -1,10 +1,10 @@
 """How much of the subjects' shape a shape prior must span: the neutral scans registered with the
-first K of ICT-FaceKit's identity modes, against the best any K-mode fit could do.
+first K of ICT-FaceKit's identity modes, against the true faces projected onto the same K modes.
 
-The best possible K-mode fit is the true face projected onto the K modes with the correspondence
-known (least squares over the face region), which no registration can beat in the directions a front
-scan does not see. Both are split into their part along the true surface normal and their part
-along the surface (sliding), over the face vertices each scan covers.
+The projection (least squares over the face region, the correspondence known) is the best K-mode
+face. The ICP after the prior fit can still correct it along the normal, where the scan shows the
+surface, but not along the surface in smooth skin, so the projection's sliding is the limit to
+compare with. Errors are split into those two parts over the face vertices each scan covers.
 """
 import argparse
 import os
