@@ -21,6 +21,9 @@ find_path(LIBSVM_INCLUDE_DIR NAMES libsvm/svm.h REQUIRED)
 # fastest kernel for the CPU at run time, so one binary is fast everywhere.
 find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
 find_package(nanoflann QUIET)
+# METIS orders the non-rigid ICP's sparse normal equations (nested dissection).
+find_library(METIS_LIBRARY NAMES metis REQUIRED)
+find_path(METIS_INCLUDE_DIR NAMES metis.h REQUIRED)
 
 add_subdirectory(native)
 

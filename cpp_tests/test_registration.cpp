@@ -216,6 +216,28 @@ TEST(NonrigidIcp, SphereToEllipsoidConverges) {
   EXPECT_GT(std::count(r.matched.begin(), r.matched.end(), 1), 0.95 * r.vertices.rows());
 }
 
+TEST(NonrigidIcp, NestedDissectionGivesTheSameFitAsAmd) {
+  const Mesh tmpl = sphere(24, 48);
+  const Eigen::Vector3d radii(1.3, 0.8, 1.1);
+  const Mesh target = sphere(60, 120, radii);
+  std::vector<NicpAnchor> anchors;
+  for (int i : {0, 200, 500}) {
+    const Eigen::Vector3d src = tmpl.vertices.row(i).transpose().cast<double>();
+    anchors.push_back({i, src, src.cwiseProduct(radii)});
+  }
+  NicpOptions o;
+  o.max_distance_mm = {5, 3, 2, 1, 1, 1};
+  o.max_normal_angle_deg = 80;
+  o.reject_boundary = false;
+  const NicpResult nd = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, target.vertices.cast<double>(), target,
+                                     anchors, o, 10.0);
+  o.nested_dissection = false;
+  const NicpResult amd = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, target.vertices.cast<double>(), target,
+                                      anchors, o, 10.0);
+  EXPECT_EQ(nd.iterations, amd.iterations);
+  EXPECT_LT((nd.vertices - amd.vertices).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 TEST(RegisterScan, BadInputNamesTheFault) {
   const Mesh tmpl = sphere(8, 16);
   Landmarks lm = face_landmarks();

@@ -10,8 +10,10 @@
 #include <limits>
 #include <memory>
 #include <unordered_map>
+#include <variant>
 
 #include "hyojo/error.hpp"
+#include "hyojo/registration/nested_dissection.hpp"
 #include "hyojo/registration/surface_warp.hpp"
 #include "scan_surface.hpp"
 
@@ -175,7 +177,10 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
   // The normal equations keep one sparsity pattern for the whole run (a full 4x4 block per
   // vertex, diagonal 4x4 blocks per edge), so the ordering is computed once.
   using SpMat = Eigen::SparseMatrix<double>;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> solver;  // refactorised at the start of each stage
+  using NestedDissectionLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, BlockNestedDissection<4>>;
+  using AmdLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>>;
+  std::variant<NestedDissectionLDLT, AmdLDLT> solver;  // refactorised at the start of each stage
+  if (!o.nested_dissection) solver.emplace<AmdLDLT>();
   bool analysed = false;
   std::vector<Eigen::Triplet<double>> trips;
   trips.reserve(static_cast<size_t>(16) * n + 16 * edges.size());
@@ -243,14 +248,14 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
       if (refactor) {
         SpMat A(4 * n, 4 * n);
         A.setFromTriplets(trips.begin(), trips.end());
-        if (!analysed) {
-          solver.analyzePattern(A);
-          analysed = true;
-        }
-        solver.factorize(A);
-        if (solver.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
+        std::visit([&](auto& s) {
+          if (!analysed) s.analyzePattern(A);
+          s.factorize(A);
+          if (s.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
+        }, solver);
+        analysed = true;
       }
-      Xn = solver.solve(B);
+      Xn = std::visit([&](auto& s) -> Eigen::MatrixXd { return s.solve(B); }, solver);
       if (!Xn.allFinite()) throw Error("registration: the NICP solve diverged");
       const RowMatrixXd Pn = positions(Xn);
       const double moved = (Pn - P).rowwise().norm().maxCoeff();

@@ -30,6 +30,9 @@ struct NicpOptions {
   // Each stage factorises its normal equations once (SimplicialLDLT) and keeps its first matched
   // set; direct_solver refactorises at every iteration with the current matches (slower).
   bool direct_solver = false;
+  // Order those equations by nested dissection of the template's vertex graph (METIS; about half
+  // the factorisation time); false: Eigen's AMD on the scalar unknowns (for comparison).
+  bool nested_dissection = true;
 };
 
 struct RegistrationOptions {
