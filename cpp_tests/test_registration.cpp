@@ -347,6 +347,28 @@ TEST(RegisterScan, TrackingRecoversTheScansRigidMotion) {
   EXPECT_GT((u.vertices_scan - tmpl.vertices).rowwise().norm().maxCoeff(), 0.2f);
 }
 
+TEST(RegisterScan, OneThreadGivesTheSameBitsAsTwo) {
+  // The tracking path (robust rigid alignment, surface warp, ICP) sums over the vertices in
+  // parallel; the sums must not depend on how the work was shared.
+  Mesh tmpl = sphere(32, 64, Eigen::Vector3d(1.15, 0.85, 1.0));
+  tmpl.vertices *= 11.f;
+  const Landmarks lm = face_landmarks();
+  RegistrationOptions o;
+  o.nicp.stiffness = {50, 20};
+  o.nicp.iterations_per_stage = 2;
+  o.nicp.max_normal_angle_deg = 80;
+  const Similarity frame = normalization_transform(lm, "landmarks");
+  o.initial_vertices = (frame.apply_rows(tmpl.vertices.cast<double>()) * rotation(0.02, 0.045, -0.01)).cast<float>();
+  o.threads = 1;
+  const RegistrationResult one = register_scan(tmpl, lm, tmpl, lm, o);
+  o.threads = 2;
+  const RegistrationResult two = register_scan(tmpl, lm, tmpl, lm, o);
+  EXPECT_TRUE(one.vertices_scan == two.vertices_scan);
+  EXPECT_TRUE(one.initial_alignment.R == two.initial_alignment.R);
+  o.threads = -1;
+  EXPECT_THROW(register_scan(tmpl, lm, tmpl, lm, o), Error);
+}
+
 TEST(RegisterScan, TrackingIgnoresLandmarkNoiseWhereTheSurfaceDidNotMove) {
   // The scan is the start shape itself, but four of its landmarks were marked 2.5 mm off: where
   // the surface did not move, those offsets are noise and must not warp the shape.

@@ -38,13 +38,13 @@ def bpy_path(path):
 
 def build_model(db_dir, progress=None, template=None, template_landmarks=None, skip_failed=False,
                 on_scan=None, shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None,
-                **options):
+                jobs=None, **options):
     """Build a model from a database folder (see hyojo.core.model.build_model for the options).
     A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
     the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`,
     held to their spread with `shape_prior_weight`) if given, and with the template's expression
-    `blendshapes` (an .npz) fitted before each tracked scan; `on_scan(subject, expression,
-    error_or_None)` hears about every scan."""
+    `blendshapes` (an .npz) fitted before each tracked scan, `jobs` subjects at a time (default one
+    per core); `on_scan(subject, expression, error_or_None)` hears about every scan."""
     from .core.model import build_model as build_from_database
     from .core.progress import scaled
     root = bpy_path(db_dir)
@@ -61,7 +61,8 @@ def build_model(db_dir, progress=None, template=None, template_landmarks=None, s
                                               shape_prior=bpy_path(shape_prior) if shape_prior else None,
                                               shape_prior_modes=shape_prior_modes,
                                               shape_prior_weight=shape_prior_weight,
-                                              blendshapes=bpy_path(blendshapes) if blendshapes else None)
+                                              blendshapes=bpy_path(blendshapes) if blendshapes else None,
+                                              jobs=jobs)
     if on_scan:
         for key in reports:
             on_scan(key[0], key[1], None)

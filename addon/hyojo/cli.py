@@ -32,11 +32,11 @@ def cmd_build_model(args):
             raise HyojoError("--template and --template-landmarks go together")
         from .core.registration import register_database
         db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
-                                                  progress=ProgressLine("build-model: registering"),
+                                                  progress=None if args.quiet else ProgressLine("build-model: registering"),
                                                   skip_failed=args.skip_failed, shape_prior=args.shape_prior,
                                                   shape_prior_modes=args.shape_prior_modes,
                                                   shape_prior_weight=args.shape_prior_weight,
-                                                  blendshapes=args.blendshapes)
+                                                  blendshapes=args.blendshapes, jobs=args.jobs)
         for (subject, expression), error in sorted(failures.items()):
             sys.stderr.write("build-model: skipped %s/%s: %s\n" % (subject, expression, error))
         mean = np.mean([r["mean_distance_mm"] for r in reports.values()])
@@ -44,9 +44,9 @@ def cmd_build_model(args):
                          % (len(reports), mean))
         model = build_model(db, progress=progress, **options)
     else:
-        if args.shape_prior or args.blendshapes:
+        if args.shape_prior or args.blendshapes or args.jobs:
             raise HyojoError("--%s is for registering raw scans: it needs --template and --template-landmarks"
-                             % ("shape-prior" if args.shape_prior else "blendshapes"))
+                             % ("shape-prior" if args.shape_prior else "blendshapes" if args.blendshapes else "jobs"))
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):
@@ -309,6 +309,8 @@ def make_parser():
     b.add_argument("--template", help="register raw scans onto this template mesh first")
     b.add_argument("--template-landmarks", help="the template's landmarks")
     b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
+    b.add_argument("--jobs", type=int, metavar="N",
+                   help="register N subjects at a time (default: one per core; each scan gets its share)")
     _add_prior_arguments(b)
     b.add_argument("--quiet", action="store_true", help="no progress lines")
     b.set_defaults(run=cmd_build_model)

@@ -75,3 +75,9 @@ def test_register_tracked_from_the_neutral(scan_db, tmp_path):
              for k, v in (("tracked", tracked), ("alone", alone))}
     assert moved["tracked"] < 0.6 * moved["alone"] and moved["tracked"] < 1.2, moved
     assert cli.main(args[:-4] + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 2
+
+
+def test_jobs_needs_scans_to_register(scan_db, tmp_path, capsys):
+    out = tmp_path / "m.hyojo"
+    assert cli.main(["build-model", "--db", scan_db, "--out", str(out), "--jobs", "2", "--quiet"]) == 2
+    assert "--jobs is for registering raw scans" in capsys.readouterr().err and not out.exists()

@@ -90,7 +90,7 @@ void bind_registration(py::module_& m) {
          const std::string& template_units, const std::string& scan_units, std::vector<double> stiffness,
          std::vector<double> landmark_weight, std::vector<double> max_distance_mm, int iterations_per_stage,
          double max_normal_angle_deg, double translation_weight, bool coarse_tps, bool surface_warp, double tps_regularization_mm,
-         double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, bool direct_solver, bool nested_dissection, bool point_to_plane,
+         double scale_to_ipd, std::vector<std::string> ignore_landmarks, int data_vertex_count, int threads, bool direct_solver, bool nested_dissection, bool point_to_plane,
          const py::object& initial_vertices, bool align_initial, double track_decay_hops, double track_landmark_noise_mm, double prior_landmark_noise_mm, double track_static_surface_mm, const py::object& shape_prior_mean, const py::object& shape_prior_modes,
          double shape_prior_weight, double shape_prior_landmark_weight, const py::object& expression_modes,
          double expression_prior_weight, const py::object& progress) {
@@ -114,6 +114,7 @@ void bind_registration(py::module_& m) {
         o.scale_to_ipd = scale_to_ipd;
         o.ignore_landmarks = std::move(ignore_landmarks);
         o.data_vertex_count = data_vertex_count;
+        o.threads = threads;
         o.nicp.direct_solver = direct_solver;
         o.nicp.nested_dissection = nested_dissection;
         o.nicp.point_to_plane = point_to_plane;
@@ -195,6 +196,7 @@ void bind_registration(py::module_& m) {
       py::arg("surface_warp") = RegistrationOptions{}.surface_warp,
       py::arg("tps_regularization_mm") = RegistrationOptions{}.tps_regularization_mm, py::arg("scale_to_ipd") = 0.0,
       py::arg("ignore_landmarks") = std::vector<std::string>{}, py::arg("data_vertex_count") = -1,
+      py::arg("threads") = RegistrationOptions{}.threads,
       py::arg("direct_solver") = NicpOptions{}.direct_solver,
       py::arg("nested_dissection") = NicpOptions{}.nested_dissection,
       py::arg("point_to_plane") = NicpOptions{}.point_to_plane, py::arg("initial_vertices") = py::none(),

@@ -13,6 +13,7 @@ from .database import Database, landmarks_file_for, scan_database_folder
 from .errors import HyojoError, native_call
 from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from .meshio import Mesh, read_mesh
+from .parallel import available_cores, run_reporting
 from .shape_prior import Blendshapes, ShapePrior, read_blendshapes, read_shape_prior
 from .units import MM_PER_UNIT
 
@@ -100,7 +101,8 @@ def register_tracked(template, template_landmarks, scan_path, landmarks_path, ne
 
 
 def register_database(root, template_path, template_landmarks_path, progress=None, skip_failed=False, track=True,
-                      shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None):
+                      shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None,
+                      jobs=None):
     """Register every scan of a database folder onto the template. Returns (Database, reports,
     failures). Without skip_failed, any failure raises HyojoError listing every failed scan.
 
@@ -112,7 +114,9 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     with `shape_prior_weight`) or a ShapePrior, fitted to every scan that does not start from its
     neutral. `blendshapes`: a path to the template's expression blendshapes
     (core.shape_prior.read_blendshapes) or a Blendshapes, fitted on the neutral first whenever a scan
-    is tracked. One scan at a time: each registration already runs on all cores (OpenMP)."""
+    is tracked. `jobs` subjects are registered at a time (default: one per core), each scan on its
+    share of the cores; the results do not depend on it. Progress is reported from the calling
+    thread, one step per scan."""
     template = read_mesh(template_path)
     template_landmarks = read_landmarks(template_landmarks_path)
     if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
@@ -122,21 +126,30 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
         raise HyojoError("blendshapes are fitted on each subject's neutral while tracking; they need track=True")
     if blendshapes is not None and not isinstance(blendshapes, Blendshapes):
         blendshapes = read_blendshapes(blendshapes, template.vertex_count, template_landmarks[2])
+    if jobs is not None and (not isinstance(jobs, int) or jobs < 1):
+        raise HyojoError("jobs must be a whole number of 1 or more (it is %r)" % (jobs,))
     subjects, files = scan_database_folder(root)
     keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
-    results, failures, reports, in_neutral_frame = {}, {}, {}, {}
-    done = 0
-    for subject in subjects:
+    cores = available_cores()
+    jobs = max(1, min(jobs or cores, len(subjects)))
+    # The ICP's factorisation runs on one core, so several scans at a time use the cores better
+    # than one scan on all of them.
+    threads = max(1, cores // jobs) if jobs > 1 else 0
+
+    def register_subject(subject, report):
+        """Registers one subject's scans, neutral first; reports (key, result, error, vertices in
+        the neutral's frame) for each."""
         neutral = None
         for expression in ALL_EXPRESSIONS:  # neutral comes first
             key = (subject, expression)
             if key not in files:
                 continue
-            options = {}
-            if track and expression != "neutral" and neutral is not None:
-                options = tracking_options(neutral, files[key], blendshapes)
-            error = None
-            if track and expression != "neutral" and neutral is None and (subject, "neutral") in failures:
+            options = {"threads": threads}
+            tracked = track and expression != "neutral" and neutral is not None
+            if tracked:
+                options.update(tracking_options(neutral, files[key], blendshapes))
+            result, error, in_neutral_frame = None, None, None
+            if track and expression != "neutral" and neutral is None and (subject, "neutral") in files:
                 error = "not registered: the neutral scan of %s failed" % subject
             else:
                 try:
@@ -144,22 +157,24 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
                                             **options)
                 except HyojoError as exc:
                     error = str(exc)
-            if error:
-                failures[key] = error
-            else:
-                results[key] = result
-                reports[key] = result["report"]
+            if result is not None:
                 if expression == "neutral":
                     neutral = result
-                    in_neutral_frame[key] = result["vertices_normalized"]
-                elif options:
-                    in_neutral_frame[key] = in_start_frame(result)
-                else:
-                    in_neutral_frame[key] = result["vertices_normalized"]
-            done += 1
-            if progress:
-                progress(done / len(keys), "%s %s %s" % (subject, expression, "failed" if error else
-                         "%.2f mm" % result["report"]["mean_distance_mm"]))
+                in_neutral_frame = in_start_frame(result) if tracked else result["vertices_normalized"]
+            report((key, result, error, in_neutral_frame))
+
+    results, failures, reports, in_neutral_frame = {}, {}, {}, {}
+    tasks = [lambda report, subject=subject: register_subject(subject, report) for subject in subjects]
+    for done, (key, result, error, vertices) in enumerate(run_reporting(tasks, jobs), 1):
+        if error:
+            failures[key] = error
+        else:
+            results[key] = result
+            reports[key] = result["report"]
+            in_neutral_frame[key] = vertices
+        if progress:
+            progress(done / len(keys), "%s %s %s" % (key[0], key[1], "failed" if error else
+                     "%.2f mm" % result["report"]["mean_distance_mm"]))
     if failures and not skip_failed:
         raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
             "%s/%s: %s" % (s, e, msg) for (s, e), msg in sorted(failures.items()))))

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <vector>
 
 #include "hyojo/atomic_file.hpp"
@@ -156,8 +157,14 @@ Mesh read_mesh(const std::string& path) {
 
   FlatImporter importer;
   OM::IO::Options options = OM::IO::Options::VertexColor;
-  if (!OM::IO::IOManager().read(path, importer, options))
-    throw Error(path + ": cannot be parsed as " + ext.substr(1) + " (damaged or not a mesh file)");
+  {
+    // OpenMesh's readers are singletons that keep the current file's state in members, so two
+    // threads (a database registered in parallel) must not parse at once.
+    static std::mutex openmesh_readers;
+    const std::lock_guard<std::mutex> lock(openmesh_readers);
+    if (!OM::IO::IOManager().read(path, importer, options))
+      throw Error(path + ": cannot be parsed as " + ext.substr(1) + " (damaged or not a mesh file)");
+  }
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");
   if (ext == ".obj") {

@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <omp.h>
 #include <unordered_map>
 #include <variant>
 
 #include "hyojo/error.hpp"
 #include "hyojo/registration/nested_dissection.hpp"
 #include "hyojo/registration/surface_warp.hpp"
+#include "chunked_sum.hpp"
 #include "scan_surface.hpp"
 
 namespace hyojo::registration {
@@ -26,6 +28,20 @@ T stage_value(const std::vector<T>& v, size_t stage, const char* name) {
   if (v.empty()) throw Error(std::string("registration options: '") + name + "' is empty");
   return v[std::min(stage, v.size() - 1)];
 }
+
+// This thread's OpenMP thread count for one registration, restored afterwards.
+class ScopedOmpThreads {
+ public:
+  explicit ScopedOmpThreads(int threads) : saved_(omp_get_max_threads()) {
+    if (threads > 0) omp_set_num_threads(threads);
+  }
+  ~ScopedOmpThreads() { omp_set_num_threads(saved_); }
+  ScopedOmpThreads(const ScopedOmpThreads&) = delete;
+  ScopedOmpThreads& operator=(const ScopedOmpThreads&) = delete;
+
+ private:
+  int saved_;
+};
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -47,32 +63,31 @@ Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>&
     const double cut = 0.5 - 0.35 * it / (iterations - 1.0);  // 5 mm -> 1.5 mm
     const RowMatrixXd N = vertex_normals(Q, tris);
     const double flip = N.col(2).sum() < -0.1 * N.col(2).cwiseAbs().sum() ? -1.0 : 1.0;
-    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
-#pragma omp parallel
-    {
-      Eigen::Matrix<double, 6, 6> Al = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> bl = Eigen::Matrix<double, 6, 1>::Zero();
-#pragma omp for schedule(dynamic, 256) nowait
-      for (int i = 0; i < std::min(n, data_n); ++i) {
-        const Eigen::Vector3d p = Q.row(i).transpose();
-        const ScanSurface::Hit h = scan.closest(p);
-        if (h.triangle < 0 || h.border) continue;
-        if (flip * N.row(i).dot(h.normal.transpose()) < 0.5) continue;
-        const double r = h.normal.dot(p - h.point);
-        if (std::abs(r) >= cut) continue;
-        const double u = 1.0 - (r / cut) * (r / cut), w = u * u;
-        Eigen::Matrix<double, 6, 1> J;
-        J << (p - centre.transpose()).cross(h.normal), h.normal;
-        Al += w * J * J.transpose();
-        bl -= w * r * J;
-      }
-#pragma omp critical
-      {
-        A += Al;
-        b += bl;
-      }
-    }
+    struct Normal {
+      Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    };
+    const Normal sum = chunked_sum(
+        std::min(n, data_n), Normal{},
+        [&](int i, Normal& part) {
+          const Eigen::Vector3d p = Q.row(i).transpose();
+          const ScanSurface::Hit h = scan.closest(p);
+          if (h.triangle < 0 || h.border) return;
+          if (flip * N.row(i).dot(h.normal.transpose()) < 0.5) return;
+          const double r = h.normal.dot(p - h.point);
+          if (std::abs(r) >= cut) return;
+          const double u = 1.0 - (r / cut) * (r / cut), w = u * u;
+          Eigen::Matrix<double, 6, 1> J;
+          J << (p - centre.transpose()).cross(h.normal), h.normal;
+          part.A += w * J * J.transpose();
+          part.b -= w * r * J;
+        },
+        [](Normal& total, const Normal& part) {
+          total.A += part.A;
+          total.b += part.b;
+        });
+    const Eigen::Matrix<double, 6, 6>& A = sum.A;
+    const Eigen::Matrix<double, 6, 1>& b = sum.b;
     if (A.trace() <= 0) break;
     const Eigen::Matrix<double, 6, 1> x = A.ldlt().solve(b);
     if (!x.allFinite()) break;
@@ -279,6 +294,8 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
 RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const Mesh& smesh, const Landmarks& slm,
                                  const RegistrationOptions& opt, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (opt.threads < 0) throw Error("registration options: 'threads' must be 0 (all cores) or more");
+  const ScopedOmpThreads threads(opt.threads);
   check_finite(tmesh.vertices, "template");
   check_finite(smesh.vertices, "scan");
   validate_landmarks(tlm, "template landmarks");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hyojo/error.hpp"
+#include "chunked_sum.hpp"
 #include "scan_surface.hpp"
 
 namespace hyojo::registration {
@@ -72,44 +73,44 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
     const Eigen::RowVector3d centre = X.topRows(data_n).colwise().mean();
     const Eigen::Matrix3d R = fit.pose.R * fit.pose.s;  // modes move with the pose
 
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(P);
-    int matched = 0;
-#pragma omp parallel
-    {
-      Eigen::MatrixXd Hl = Eigen::MatrixXd::Zero(P, P);
-      Eigen::VectorXd gl = Eigen::VectorXd::Zero(P), J(P);
-      int ml = 0;
-#pragma omp for schedule(dynamic, 256) nowait
-      for (int i = 0; i < data_n; ++i) {
-        const Eigen::Vector3d x = X.row(i).transpose();
-        const ScanSurface::Hit h = scan.closest(x);
-        if (h.border || (h.point - x).norm() > max_d) continue;
-        const Eigen::Vector3d a = (x - centre.transpose()) * to_cm;
-        const Eigen::Matrix<double, 3, Eigen::Dynamic> RB = R * mode_block(prior.modes, i) * to_cm;
-        if (h.triangle >= 0) {
-          if (flip * N.row(i).dot(h.normal.transpose()) < cos_max) continue;
-          J << a.cross(h.normal), h.normal, RB.transpose() * h.normal;
-          const double r = h.normal.dot(h.point - x) * to_cm;
-          Hl.selfadjointView<Eigen::Lower>().rankUpdate(J);
-          gl += r * J;
-        } else {  // a point cloud: point-to-point
-          for (int d = 0; d < 3; ++d) {
-            const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
-            J << a.cross(e), e, RB.row(d).transpose();
-            Hl.selfadjointView<Eigen::Lower>().rankUpdate(J);
-            gl += (h.point(d) - x(d)) * to_cm * J;
+    struct Normal {
+      Eigen::MatrixXd H;
+      Eigen::VectorXd g;
+      int matched = 0;
+    };
+    Normal sum = chunked_sum(
+        data_n, Normal{Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0},
+        [&](int i, Normal& part) {
+          const Eigen::Vector3d x = X.row(i).transpose();
+          const ScanSurface::Hit h = scan.closest(x);
+          if (h.border || (h.point - x).norm() > max_d) return;
+          const Eigen::Vector3d a = (x - centre.transpose()) * to_cm;
+          const Eigen::Matrix<double, 3, Eigen::Dynamic> RB = R * mode_block(prior.modes, i) * to_cm;
+          Eigen::VectorXd J(P);
+          if (h.triangle >= 0) {
+            if (flip * N.row(i).dot(h.normal.transpose()) < cos_max) return;
+            J << a.cross(h.normal), h.normal, RB.transpose() * h.normal;
+            const double r = h.normal.dot(h.point - x) * to_cm;
+            part.H.selfadjointView<Eigen::Lower>().rankUpdate(J);
+            part.g += r * J;
+          } else {  // a point cloud: point-to-point
+            for (int d = 0; d < 3; ++d) {
+              const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
+              J << a.cross(e), e, RB.row(d).transpose();
+              part.H.selfadjointView<Eigen::Lower>().rankUpdate(J);
+              part.g += (h.point(d) - x(d)) * to_cm * J;
+            }
           }
-        }
-        ++ml;
-      }
-#pragma omp critical
-      {
-        H += Hl;
-        g += gl;
-        matched += ml;
-      }
-    }
+          ++part.matched;
+        },
+        [](Normal& total, const Normal& part) {
+          total.H += part.H;
+          total.g += part.g;
+          total.matched += part.matched;
+        });
+    Eigen::MatrixXd& H = sum.H;
+    Eigen::VectorXd& g = sum.g;
+    const int matched = sum.matched;
     fit.matched = matched;
     // Landmarks: three rows each, on the vertex that carries the landmark.
     Eigen::VectorXd J(P);

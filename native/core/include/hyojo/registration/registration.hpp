@@ -46,6 +46,9 @@ struct RegistrationOptions {
   std::string template_units, scan_units;   // "cm" / "mm"; empty: the landmarks' (declared or detected)
   std::vector<std::string> ignore_landmarks;  // names left out of the warp and the landmark term
   int data_vertex_count = -1;               // only template vertices below this get a data term (-1: all)
+  // Threads for this registration (0: OpenMP's default, every core). A database registered several
+  // scans at a time gives each its share, since the factorisation runs on one core anyway.
+  int threads = 0;
   // Optional start shape (template topology, one row per template vertex) in the scan's normalised
   // frame and the scan's units, e.g. `vertices_normalized` of the same subject's registered neutral.
   // It replaces the landmark-aligned template as the shape that is warped and deformed (the
