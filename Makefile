@@ -74,7 +74,7 @@ bench: build
 	$(BLENDER) -b --factory-startup --python-exit-code 1 -P bench/bench_blender.py -- --write-docs
 	$(PYTHON) bench/bench_registration.py --write-docs
 
-# End to end from 320 raw scans (about 35 minutes on 2 cores), kept out of `make bench`.
+# End to end from 320 raw scans (about 12 minutes on 2 cores), kept out of `make bench`.
 bench-scan-model: build
 	$(PYTHON) bench/bench_scan_model.py --write-docs
 

@@ -1,5 +1,5 @@
 """End to end: a model from a 40-subject simulated scan database (320 raw scans registered onto the
-template, then PCA, transfer vectors, classifier). Slow (about 35 minutes on 2 cores), so it is
+template, then PCA, transfer vectors, classifier). Slow (about 12 minutes on 2 cores), so it is
 its own target: make bench-scan-model. Appends a section to docs/benchmarks.md with --write-docs."""
 import os
 import sys

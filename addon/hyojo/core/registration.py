@@ -148,7 +148,7 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
             tracked = track and expression != "neutral" and neutral is not None
             if tracked:
                 options.update(tracking_options(neutral, files[key], blendshapes))
-            result, error, in_neutral_frame = None, None, None
+            result, error, aligned = None, None, None
             if track and expression != "neutral" and neutral is None and (subject, "neutral") in files:
                 error = "not registered: the neutral scan of %s failed" % subject
             else:
@@ -160,8 +160,8 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
             if result is not None:
                 if expression == "neutral":
                     neutral = result
-                in_neutral_frame = in_start_frame(result) if tracked else result["vertices_normalized"]
-            report((key, result, error, in_neutral_frame))
+                aligned = in_start_frame(result) if tracked else result["vertices_normalized"]
+            report((key, result, error, aligned))
 
     results, failures, reports, in_neutral_frame = {}, {}, {}, {}
     tasks = [lambda report, subject=subject: register_subject(subject, report) for subject in subjects]
@@ -172,9 +172,12 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
             results[key] = result
             reports[key] = result["report"]
             in_neutral_frame[key] = vertices
-        if progress:
-            progress(done / len(keys), "%s %s %s" % (key[0], key[1], "failed" if error else
-                     "%.2f mm" % result["report"]["mean_distance_mm"]))
+        if progress:  # the first word stays the same, so a log gets a line per 10% and per failure
+            progress(done / len(keys), "failed %s/%s" % key if error else "registered %s/%s (%.2f mm from the scan)"
+                     % (key[0], key[1], result["report"]["mean_distance_mm"]))
+    # In database order, whatever order the jobs finished in.
+    reports = {k: reports[k] for k in keys if k in reports}
+    failures = {k: failures[k] for k in keys if k in failures}
     if failures and not skip_failed:
         raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
             "%s/%s: %s" % (s, e, msg) for (s, e), msg in sorted(failures.items()))))

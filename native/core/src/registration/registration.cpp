@@ -63,13 +63,13 @@ Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>&
     const double cut = 0.5 - 0.35 * it / (iterations - 1.0);  // 5 mm -> 1.5 mm
     const RowMatrixXd N = vertex_normals(Q, tris);
     const double flip = N.col(2).sum() < -0.1 * N.col(2).cwiseAbs().sum() ? -1.0 : 1.0;
-    struct Normal {
+    struct NormalEquations {
       Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
     };
-    const Normal sum = chunked_sum(
-        std::min(n, data_n), Normal{},
-        [&](int i, Normal& part) {
+    const NormalEquations sum = chunked_sum(
+        std::min(n, data_n), NormalEquations{},
+        [&](int i, NormalEquations& part) {
           const Eigen::Vector3d p = Q.row(i).transpose();
           const ScanSurface::Hit h = scan.closest(p);
           if (h.triangle < 0 || h.border) return;
@@ -82,7 +82,7 @@ Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>&
           part.A += w * J * J.transpose();
           part.b -= w * r * J;
         },
-        [](Normal& total, const Normal& part) {
+        [](NormalEquations& total, const NormalEquations& part) {
           total.A += part.A;
           total.b += part.b;
         });

@@ -73,14 +73,14 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
     const Eigen::RowVector3d centre = X.topRows(data_n).colwise().mean();
     const Eigen::Matrix3d R = fit.pose.R * fit.pose.s;  // modes move with the pose
 
-    struct Normal {
+    struct NormalEquations {
       Eigen::MatrixXd H;
       Eigen::VectorXd g;
       int matched = 0;
     };
-    Normal sum = chunked_sum(
-        data_n, Normal{Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0},
-        [&](int i, Normal& part) {
+    NormalEquations sum = chunked_sum(
+        data_n, NormalEquations{Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0},
+        [&](int i, NormalEquations& part) {
           const Eigen::Vector3d x = X.row(i).transpose();
           const ScanSurface::Hit h = scan.closest(x);
           if (h.border || (h.point - x).norm() > max_d) return;
@@ -103,7 +103,7 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
           }
           ++part.matched;
         },
-        [](Normal& total, const Normal& part) {
+        [](NormalEquations& total, const NormalEquations& part) {
           total.H += part.H;
           total.g += part.g;
           total.matched += part.matched;

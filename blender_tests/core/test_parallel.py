@@ -1,4 +1,4 @@
-"""A scan database registered several subjects at a time gives the very same result as one at a time."""
+"""core.parallel; and a scan database registered several subjects at a time, bit for bit as one at a time."""
 import json
 import shutil
 import threading
