@@ -33,7 +33,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         make_face_db(tmp, 2, "--kind", "scan")
         database_seconds = {}
-        for jobs in (1, available_cores()):
+        parallel_jobs = min(available_cores(), 2)  # one per subject at most
+        for jobs in sorted({1, parallel_jobs}):
             t = time.perf_counter()
             register_database(tmp, os.path.join(tmp, "template.obj"), os.path.join(tmp, "template.landmarks.json"),
                               jobs=jobs)
@@ -69,11 +70,12 @@ def main():
              "%d points: %.2f s | - | %.2fx the independent registration |" % (n1, tracked_seconds, tracked_seconds / t1),
              "| the same registration with Eigen's AMD ordering of the ICP's equations instead of nested dissection | "
              "%d points: %.2f s | - | %.2fx the time with nested dissection |" % (n1, amd_seconds, amd_seconds / t1)]
-    (one, _), (cores, parallel) = sorted(database_seconds.items())
-    lines.append("| a 2-subject database (16 scans, tracked) registered %d subjects at a time, each scan on %d core(s) | "
-                 "%.2f s per scan | - | %.2fx faster than one subject at a time on all cores (%.2f s per scan) |"
-                 % (cores, max(1, available_cores() // cores), parallel / 16, database_seconds[1] / parallel,
-                    database_seconds[1] / 16))
+    if parallel_jobs > 1:
+        parallel = database_seconds[parallel_jobs]
+        lines.append("| a 2-subject database (16 scans, tracked) registered %d subjects at a time, each scan on %d core(s) | "
+                     "%.2f s per scan | - | %.2fx faster than one subject at a time on all cores (%.2f s per scan) |"
+                     % (parallel_jobs, available_cores() // parallel_jobs, parallel / 16, database_seconds[1] / parallel,
+                        database_seconds[1] / 16))
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
         write_docs_section("registration bench", ["| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines)
