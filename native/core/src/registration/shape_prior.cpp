@@ -77,16 +77,17 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
       Eigen::MatrixXd H;
       Eigen::VectorXd g;
       int matched = 0;
+      Eigen::VectorXd J;  // scratch row of the Jacobian, so no vertex allocates one
     };
     NormalEquations sum = chunked_sum(
-        data_n, NormalEquations{Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0},
+        data_n, NormalEquations{Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0, Eigen::VectorXd(P)},
         [&](int i, NormalEquations& part) {
           const Eigen::Vector3d x = X.row(i).transpose();
           const ScanSurface::Hit h = scan.closest(x);
           if (h.border || (h.point - x).norm() > max_d) return;
           const Eigen::Vector3d a = (x - centre.transpose()) * to_cm;
           const Eigen::Matrix<double, 3, Eigen::Dynamic> RB = R * mode_block(prior.modes, i) * to_cm;
-          Eigen::VectorXd J(P);
+          Eigen::VectorXd& J = part.J;
           if (h.triangle >= 0) {
             if (flip * N.row(i).dot(h.normal.transpose()) < cos_max) return;
             J << a.cross(h.normal), h.normal, RB.transpose() * h.normal;
