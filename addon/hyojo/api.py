@@ -9,9 +9,9 @@ import os
 import numpy as np
 
 from .blender import mesh_arrays, shape_keys
-from .core import face_fit
+from .core.fit import face_fit
 from .core.errors import HyojoError
-from .core.model import Model, build_model_from_folder
+from .core.model.model import Model, build_model_from_folder
 from .core.naming import key_names
 
 # Loaded models and face bindings are caches of files and of registration work (keyed by path and
@@ -39,13 +39,13 @@ def bpy_path(path):
 def build_model(db_dir, progress=None, template=None, template_landmarks=None, skip_failed=False,
                 on_scan=None, shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None,
                 jobs=None, **options):
-    """Build a model from a database folder (see hyojo.core.model.build_model for the options).
+    """Build a model from a database folder (see hyojo.core.model.model.build_model for the options).
     A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
     the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`,
     held to their spread with `shape_prior_weight`) if given, and with the template's expression
     `blendshapes` (an .npz) fitted before each tracked scan, `jobs` subjects at a time (default one
     per core); `on_scan(subject, expression, error_or_None)` hears about every scan."""
-    from .core.model import build_model as build_from_database
+    from .core.model.model import build_model as build_from_database
     from .core.progress import scaled
     root = bpy_path(db_dir)
     template, template_landmarks = _scan_template(root, template, template_landmarks)
@@ -55,7 +55,7 @@ def build_model(db_dir, progress=None, template=None, template_landmarks=None, s
                              % (root, "shape prior" if shape_prior else "blendshape file"))
         model, _db = build_model_from_folder(root, progress=progress, **options)
         return model
-    from .core.registration import register_database
+    from .core.scan.registration import register_database
     db, reports, failures = register_database(root, template, template_landmarks,
                                               progress=scaled(progress, 0.0, 0.9), skip_failed=skip_failed,
                                               shape_prior=bpy_path(shape_prior) if shape_prior else None,
@@ -179,7 +179,7 @@ def update_expression_key(obj, model, expression, strength, naming="hyojo"):
 # ---- speech -------------------------------------------------------------------------------------
 
 def _speech_names(obj, naming):
-    from .core.speech import CHANNELS
+    from .core.speech.mouth_plan import CHANNELS
     preset = naming or obj.hyojo.naming if hasattr(obj, "hyojo") else (naming or "hyojo")
     names = key_names(preset)
     ours = set(shape_keys.hyojo_key_names(obj))
@@ -196,11 +196,11 @@ def _scene_fps(scene):
 
 def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmoid", a=None, smile=0.0,
                      naming=None, sound=None, bake=False):
-    """Keys a Timeline (hyojo.core.timing) on obj's expression keys from `start_frame`. With
+    """Keys a Timeline (hyojo.core.speech.timing) on obj's expression keys from `start_frame`. With
     bake=True, writes one exact shape per frame instead (see bake_shapes)."""
     import bpy
     from .blender import speech_keys
-    from .core.speech import mouth_track
+    from .core.speech.mouth_plan import mouth_track
     names = _speech_names(obj, naming)
     track = mouth_track(timeline, easing=easing or "sigmoid", a=a, smile=smile or None)
     if bake:
@@ -218,7 +218,7 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
 
 def _mora_frames(timeline, track, start_frame):
     """One (frame, kana) per spoken mora: the frame of its most important mouth target."""
-    from .core.speech import PRIORITY
+    from .core.speech.mouth_plan import PRIORITY
     best = {}
     for t in track.targets:
         if t.mora >= 0 and (t.mora not in best or PRIORITY[t.kind] > PRIORITY[best[t.mora].kind]):
@@ -231,7 +231,7 @@ def bake_shapes(obj, model, track):
     """Per-frame offsets (n, N, 3) of a mouth track: at each frame the sum over expressions of the
     displacement at that expression's weight along its own transfer path (curved for RBF), so a
     ramp from neutral to one expression equals the model's generated sequence exactly."""
-    from .core.speech import CHANNELS
+    from .core.speech.mouth_plan import CHANNELS
     from .editor.expressions.property_group import strengths
     binding = binding_of(obj)
     if binding is None:
@@ -251,7 +251,7 @@ def animate_expression(obj, expression, hold_seconds=1.0, start_frame=1, easing=
     """Show one expression (e.g. smile_open) for `hold_seconds`, eased in and out, as its own strip."""
     import bpy
     from .blender import speech_keys
-    from .core.speech import expression_track
+    from .core.speech.mouth_plan import expression_track
     names = _speech_names(obj, naming)
     track = expression_track(expression, hold_seconds, _scene_fps(bpy.context.scene), easing=easing or "sigmoid", a=a)
     strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, expression)
@@ -265,9 +265,9 @@ def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile
                  bake=False):
     """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`."""
     import bpy
-    from .core.morae import text_to_morae
-    from .core.speech import LEAD_SECONDS
-    from .core.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    from .core.speech.morae import text_to_morae
+    from .core.speech.mouth_plan import LEAD_SECONDS
+    from .core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
     timeline = plan_timing(text_to_morae(text), rate=rate or MORAE_PER_SECOND_DEFAULT,
                            fps=_scene_fps(bpy.context.scene), start=LEAD_SECONDS)
     return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake)
@@ -276,7 +276,7 @@ def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile
 def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):
     """Speech timed by a VOICEVOX audio_query JSON (and its WAV as a sound strip)."""
     import bpy
-    from .core.timing import read_voicevox_query, timing_from_voicevox
+    from .core.speech.timing import read_voicevox_query, timing_from_voicevox
     timeline = timing_from_voicevox(read_voicevox_query(query_path), fps=_scene_fps(bpy.context.scene),
                                     name=query_path)
     return animate_timeline(obj, timeline, start_frame, os.path.basename(query_path), easing, a, smile, naming, wav)
@@ -285,7 +285,7 @@ def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=No
 def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None, units="auto"):
     """Speech timed by a .lab phoneme label file (Julius seconds or HTS 100 ns units)."""
     import bpy
-    from .core.timing import read_lab
+    from .core.speech.timing import read_lab
     timeline = read_lab(lab_path, fps=_scene_fps(bpy.context.scene), units=units)
     return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav)
 
@@ -294,10 +294,10 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
     """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
     A line that fails is reported with its line number and the rest go on."""
     import bpy
-    from .core.morae import text_to_morae
-    from .core.script import GAP_SECONDS, read_script
-    from .core.speech import LEAD_SECONDS, TAIL_SECONDS
-    from .core.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    from .core.speech.morae import text_to_morae
+    from .core.speech.script import GAP_SECONDS, read_script
+    from .core.speech.mouth_plan import LEAD_SECONDS, TAIL_SECONDS
+    from .core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
     fps = _scene_fps(bpy.context.scene)
     results, t = [], 0.0
     for u in read_script(bpy_path(path)):

@@ -20,7 +20,7 @@ def _write_json(data, out=None):
 
 
 def cmd_build_model(args):
-    from .core.model import build_model, build_model_from_folder
+    from .core.model.model import build_model, build_model_from_folder
     if os.path.abspath(args.out) == os.path.abspath(args.db):
         raise HyojoError("--out must be a file, not the database folder")
     progress = None if args.quiet else ProgressLine("build-model")
@@ -30,7 +30,7 @@ def cmd_build_model(args):
     if args.template or args.template_landmarks:
         if not (args.template and args.template_landmarks):
             raise HyojoError("--template and --template-landmarks go together")
-        from .core.registration import register_database
+        from .core.scan.registration import register_database
         db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
                                                   progress=None if args.quiet else ProgressLine("build-model: registering"),
                                                   skip_failed=args.skip_failed, shape_prior=args.shape_prior,
@@ -61,20 +61,20 @@ def cmd_build_model(args):
 
 def cmd_register(args):
     from .core.meshio import read_mesh, write_mesh
-    from .core.registration import read_landmarks, register_files, register_tracked
+    from .core.scan.registration import read_landmarks, register_files, register_tracked
     template = read_mesh(args.template)
     template_landmarks = read_landmarks(args.template_landmarks)
     _check_prior_arguments(args)
     prior = None
     if args.shape_prior:
-        from .core.shape_prior import read_shape_prior
+        from .core.scan.shape_prior import read_shape_prior
         prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes,
                                  args.shape_prior_weight)
     blendshapes = None
     if args.blendshapes:
         if not args.neutral_scan:
             raise HyojoError("--blendshapes is fitted while tracking: it needs --neutral-scan")
-        from .core.shape_prior import read_blendshapes
+        from .core.scan.shape_prior import read_blendshapes
         blendshapes = read_blendshapes(args.blendshapes, template.vertex_count, template_landmarks[2])
     if args.neutral_scan:
         result, _neutral = register_tracked(template, template_landmarks, args.scan, args.landmarks, args.neutral_scan,
@@ -117,7 +117,7 @@ def _write_face(model, face_mesh, vertices, path):
 
 
 def cmd_generate(args):
-    from .core.model import Model
+    from .core.model.model import Model
     model = Model.load(args.model)
     face = _load_face(model, args.face)
     if args.frames:
@@ -139,7 +139,7 @@ def cmd_generate(args):
 
 
 def cmd_classify(args):
-    from .core.model import Model
+    from .core.model.model import Model
     model = Model.load(args.model)
     neutral, face = _load_face(model, args.neutral), _load_face(model, args.face)
     probabilities = model.classify(neutral.vertices, face.vertices)
@@ -148,12 +148,12 @@ def cmd_classify(args):
 
 
 def cmd_info(args):
-    from .core.model import Model
+    from .core.model.model import Model
     _write_json(Model.load(args.model).info())
 
 
 def cmd_sample_db(args):
-    from .core.sample_faces import write_sample_database
+    from .core.sample.sample_faces import write_sample_database
     write_sample_database(args.out, args.subjects, args.seed, progress=ProgressLine("sample-db"),
                           extra_faces=args.new_faces)
     sys.stderr.write("sample-db: wrote %d subjects x 8 expressions to %s%s\n"
@@ -174,7 +174,7 @@ def _animate_each_line(args):
     """One clip per script line: OUT_DIR/NNN.blend (+ .mp4 with --render, + .png with --contact-sheet)."""
     import copy
     import tempfile
-    from .core.script import read_script
+    from .core.speech.script import read_script
     if not args.script or not args.out_dir:
         raise HyojoError("--each-line needs --script and --out-dir")
     lines = read_script(args.script)
@@ -252,9 +252,9 @@ def _animate_one(args, quiet=False):
 
 
 def cmd_evaluate(args):
-    from .core.database import load_database
-    from .core.evaluation import evaluate
-    from .core.evaluation_report import write_report
+    from .core.model.database import load_database
+    from .core.model.evaluation import evaluate
+    from .core.model.evaluation_report import write_report
     methods = [m for m in args.methods.split(",") if m]
     for m in methods:
         if m not in ("rbf", "linear", "lda"):

@@ -9,7 +9,7 @@ HELP = "read Japanese text into morae with vowels, closure flags and timing (JSO
 
 def add_parser(subparsers):
     """Add the ``morae`` subcommand to an argparse subparsers object; returns its parser."""
-    from .core.timing import MORAE_PER_SECOND_DEFAULT
+    from .core.speech.timing import MORAE_PER_SECOND_DEFAULT
     p = subparsers.add_parser("morae", help=HELP, description=HELP + ". Kanji need MeCab (Debian packages "
                               "mecab and mecab-ipadic-utf8); kana and romaji do not.")
     p.add_argument("text", nargs="?", metavar="TEXT",
@@ -29,8 +29,8 @@ def add_parser(subparsers):
 
 def build(args):
     """The JSON-ready result for parsed arguments (run() prints it)."""
-    from .core import timing
-    from .core.morae import text_to_morae, vowels
+    from .core.speech import timing
+    from .core.speech.morae import text_to_morae, vowels
     imported = args.voicevox or args.lab
     if args.text is None and not imported:
         raise HyojoError("give TEXT to read, or --voicevox Q.json / --lab L.lab to import timing")

@@ -14,7 +14,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "addon"))
 from hyojo.blender import mesh_arrays  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.model import Model  # noqa: E402
+from hyojo.core.model.model import Model  # noqa: E402
 
 NAMES = ["neutral", "a", "i", "u", "e", "o", "smile_closed", "smile_open"]
 

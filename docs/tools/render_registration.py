@@ -21,8 +21,8 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "addon"))
 from hyojo.blender import mesh_arrays  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.registration import read_landmarks, register_files, tracking_options  # noqa: E402
-from hyojo.core.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
+from hyojo.core.scan.registration import read_landmarks, register_files, tracking_options  # noqa: E402
+from hyojo.core.scan.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
 
 FACE_END = 9409  # the ICT face region (vertices 0..9408); the rest is head, neck and mouth socket
 ICT_MODEL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "corpus",

@@ -1,8 +1,15 @@
-"""bpy-free Hyojo core: databases, models, generation and classification.
+"""bpy-free Hyojo core, one subpackage per pipeline stage:
 
-Import the pieces you need::
+    scan/    raw scans -> template correspondence (scan registration)
+    model/   databases -> PCA + transfer-vector model; the evaluation
+    fit/     the template put onto an artist's own mesh (face fit)
+    speech/  Japanese text -> timed morae -> mouth weights per frame
+    sample/  the built-in procedural sample database
 
-    from hyojo.core import database, model
+and a few shared modules (errors, atomic writes, progress, mesh IO, easing, expression and
+shape-key names). Import the pieces you need::
+
+    from hyojo.core.model import database, model
     db = database.load_database("DB")
     m = model.build_model(db, method="rbf")
 """

@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 import hyojo  # noqa: E402
 from hyojo import api  # noqa: E402
 from hyojo.blender import mesh_arrays, render  # noqa: E402
-from hyojo.core.database import read_landmarks_json  # noqa: E402
+from hyojo.core.model.database import read_landmarks_json  # noqa: E402
 from hyojo.core.errors import HyojoError  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 
@@ -42,7 +42,7 @@ def load_face(job):
 def template_landmarks_on(obj, model):
     """The model's template landmarks carried onto a face of the template's topology."""
     from hyojo.blender.shape_keys import basis_positions
-    from hyojo.core.face_fit import similarity_fit
+    from hyojo.core.fit.face_fit import similarity_fit
     if not model.landmarks or len(obj.data.vertices) != model.vertex_count:
         return None
     s, r, t = similarity_fit(model.template_vertices, basis_positions(obj))

@@ -4,7 +4,7 @@ import numpy as np
 
 from ... import api
 from ...blender import shape_keys
-from ...core.face_fit import FRAME_LANDMARKS, similarity_fit
+from ...core.fit.face_fit import FRAME_LANDMARKS, similarity_fit
 from ..common import Progress, report_failure
 from .property_group import strengths
 

@@ -7,7 +7,7 @@ from mathutils import Vector
 
 from ... import api
 from ...blender import mesh_arrays
-from ...core.database import landmarks_file_for, read_landmarks_json, scan_database_folder, write_landmarks_json
+from ...core.model.database import landmarks_file_for, read_landmarks_json, scan_database_folder, write_landmarks_json
 from ...core.expressions import ALL_EXPRESSIONS
 from ...core.meshio import read_mesh
 from ..common import Progress, report_failure

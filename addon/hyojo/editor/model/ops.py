@@ -5,7 +5,7 @@ import bpy
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ... import api
-from ...core.database import scan_database_folder
+from ...core.model.database import scan_database_folder
 from ...core.errors import HyojoError
 from ...core.expressions import ALL_EXPRESSIONS
 from ..common import Progress, report_failure

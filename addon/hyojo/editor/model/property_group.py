@@ -1,7 +1,7 @@
 """Scene settings for the database and the model (stored in the .blend)."""
 import bpy
 
-from ...core.model import DEFAULT_VARIANCE
+from ...core.model.model import DEFAULT_VARIANCE
 
 
 class HyojoDatabaseRow(bpy.types.PropertyGroup):

@@ -1,7 +1,7 @@
 """Scene settings of the Animate section (stored in the .blend)."""
 import bpy
 
-from ...core.timing import MORAE_PER_SECOND_DEFAULT
+from ...core.speech.timing import MORAE_PER_SECOND_DEFAULT
 
 
 class HyojoSpeechSettings(bpy.types.PropertyGroup):

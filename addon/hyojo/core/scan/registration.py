@@ -8,11 +8,11 @@ for build_model. The geometry work is native (native/core/src/registration/).
 import os
 import numpy as np
 
-from .. import native
-from .database import Database, landmarks_file_for, scan_database_folder
-from .errors import HyojoError, native_call
-from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
-from .meshio import Mesh, read_mesh
+from ... import native
+from ..model.database import Database, landmarks_file_for, scan_database_folder
+from ..errors import HyojoError, native_call
+from ..expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
+from ..meshio import Mesh, read_mesh
 from .parallel import available_cores, run_reporting
 from .shape_prior import Blendshapes, ShapePrior, read_blendshapes, read_shape_prior
 from .units import MM_PER_UNIT
@@ -91,7 +91,7 @@ def register_tracked(template, template_landmarks, scan_path, landmarks_path, ne
     """Register the subject's neutral scan, then `scan_path` starting from it (fitting the template's
     `blendshapes` first, when given). Returns (result, neutral result);
     result["vertices_in_neutral_frame"] is the scan in the neutral's normalised frame."""
-    from .progress import scaled
+    from ..progress import scaled
     neutral = register_files(template, template_landmarks, neutral_path, neutral_landmarks_path,
                              progress=scaled(progress, 0.0, 0.5), shape_prior=shape_prior)
     result = register_files(template, template_landmarks, scan_path, landmarks_path, progress=scaled(progress, 0.5, 1.0),

@@ -7,10 +7,10 @@ import os
 
 import numpy as np
 
-from .. import native
-from .errors import HyojoError, native_call
-from .expressions import LEARNT_EXPRESSIONS
-from .progress import scaled
+from ... import native
+from ..errors import HyojoError, native_call
+from ..expressions import LEARNT_EXPRESSIONS
+from ..progress import scaled
 
 METHODS = ("rbf", "linear", "lda")
 EASINGS = ("sigmoid", "linear")

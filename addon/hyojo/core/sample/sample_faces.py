@@ -11,9 +11,9 @@ import os
 
 import numpy as np
 
-from .atomic import write_text_atomically
-from .expressions import ALL_EXPRESSIONS
-from .meshio import write_mesh
+from ..atomic import write_text_atomically
+from ..expressions import ALL_EXPRESSIONS
+from ..meshio import write_mesh
 
 COLUMNS, ROWS = 96, 112          # grid: around the head x chin-to-crown
 THETA_MAX = 0.78 * np.pi         # the grid wraps this far around each side (ears at ~0.55 pi)
@@ -209,7 +209,7 @@ def write_sample_database(out, subjects=8, seed=0, progress=None, extra_faces=0)
     manifest.json in make_face_db.py's layout, and template.obj (subject-average neutral).
     `extra_faces` more neutral faces (not in the database) go to DIR/new_faces/ for trying models."""
     if subjects < 2:
-        from .errors import HyojoError
+        from ..errors import HyojoError
         raise HyojoError("a sample database needs at least 2 subjects, got %d" % subjects)
     faces = SampleFaces(seed)
     os.makedirs(out, exist_ok=True)

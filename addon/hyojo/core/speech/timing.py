@@ -9,7 +9,7 @@ import re
 from dataclasses import dataclass, field
 from typing import List, Optional
 
-from .errors import HyojoError
+from ..errors import HyojoError
 from .morae import LONG_PAUSE, PAUSES, SHORT_PAUSE, WORD_GAP, Mora, kana_for, make_mora, mark_context
 
 # Everyday Japanese runs at about 7-8 morae a second, careful read speech (news, lessons) at 5-6.

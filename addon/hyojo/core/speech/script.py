@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import List, Optional
 
-from .errors import HyojoError
+from ..errors import HyojoError
 
 GAP_SECONDS = 0.5
 _EXPRESSION_LINE = re.compile(r"^\[expression\s+(\w+)(?:\s+([0-9.]+))?\]$")

@@ -4,7 +4,7 @@ import os
 
 import numpy as np
 
-from .atomic import write_text_atomically
+from ..atomic import write_text_atomically
 from .evaluation import NO_TRANSFER
 
 SHORT = ["a", "i", "u", "e", "o", "smile_c", "smile_o"]

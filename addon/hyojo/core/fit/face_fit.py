@@ -15,8 +15,8 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
-from .. import native
-from .errors import HyojoError, native_call
+from ... import native
+from ..errors import HyojoError, native_call
 
 # Vertices closer to the fitted template than FALLOFF_START * inter-pupil distance follow it fully,
 # those beyond FALLOFF_END do not move; smoothstep in between.

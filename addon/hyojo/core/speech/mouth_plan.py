@@ -27,9 +27,9 @@ from typing import List, Optional
 
 import numpy as np
 
-from .easing import ease_array
-from .errors import HyojoError
-from .expressions import LEARNT_EXPRESSIONS
+from ..easing import ease_array
+from ..errors import HyojoError
+from ..expressions import LEARNT_EXPRESSIONS
 
 CHANNELS = LEARNT_EXPRESSIONS
 VOWEL_INDEX = {v: CHANNELS.index(v) for v in "aiueo"}

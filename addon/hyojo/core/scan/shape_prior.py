@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import HyojoError
+from ..errors import HyojoError
 from .units import MM_PER_UNIT
 
 

@@ -8,7 +8,7 @@ import unicodedata
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
-from .errors import HyojoError
+from ..errors import HyojoError
 from .kana import Reading, read_text, to_katakana
 
 KINDS = ("vowel", "cv", "hatsuon", "sokuon", "long", "pause")

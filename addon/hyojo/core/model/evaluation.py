@@ -20,7 +20,7 @@ REGION_SHARE of the largest (on the ICT corpus: mouth, jaw, cheeks, lower lids).
 """
 import numpy as np
 
-from .expressions import LEARNT_EXPRESSIONS
+from ..expressions import LEARNT_EXPRESSIONS
 from .model import build_model
 
 PAPER_WORDS = ["大学", "アメリカ", "イタリア", "キネクト", "ウミガメ", "ブラジル", "映像", "エジプト", "ソビエト", "法政"]
@@ -91,9 +91,9 @@ def _dtw(a, b):
 
 def word_tracks(fps=24):
     """The speech plan's per-frame key weights (frames x 7) for each paper word."""
-    from .morae import text_to_morae
-    from .speech import LEAD_SECONDS, mouth_track
-    from .timing import plan_timing
+    from ..speech.morae import text_to_morae
+    from ..speech.mouth_plan import LEAD_SECONDS, mouth_track
+    from ..speech.timing import plan_timing
     return [mouth_track(plan_timing(text_to_morae(w), fps=fps, start=LEAD_SECONDS)).weights for w in PAPER_WORDS]
 
 

@@ -13,9 +13,9 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from .errors import HyojoError
-from .expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
-from .meshio import Mesh, read_mesh
+from ..errors import HyojoError
+from ..expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
+from ..meshio import Mesh, read_mesh
 
 MESH_EXTENSIONS = (".obj", ".ply")
 
@@ -81,7 +81,7 @@ def read_landmarks_json(path):
 
 def write_landmarks_json(path, points, units=None):
     """Write {"units": .., "points": {name: [x, y, z]}} atomically (the make_face_db.py format)."""
-    from .atomic import write_text_atomically
+    from ..atomic import write_text_atomically
     data = {"units": units or "cm", "points": {n: [round(float(c), 6) for c in p] for n, p in points.items()}}
     write_text_atomically(path, json.dumps(data, indent=1) + "\n")
 

@@ -12,7 +12,7 @@ import unicodedata
 from dataclasses import dataclass, field
 from typing import List, Tuple
 
-from .errors import HyojoError
+from ..errors import HyojoError
 
 MECAB = "mecab"
 INSTALL_MECAB = ("install the Debian packages `mecab` and `mecab-ipadic-utf8` "

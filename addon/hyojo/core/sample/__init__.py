@@ -1,0 +1,1 @@
+"""The built-in sample database: procedural faces for the demo and tests without ../shared."""
