@@ -18,8 +18,8 @@ from bench_common import best_of, make_face_db, write_docs_section  # noqa: E402
 import hyojo  # noqa: E402
 import hyojo.api as api  # noqa: E402
 from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
-from hyojo.core.database import load_database, read_landmarks_json  # noqa: E402
-from hyojo.core.model import build_model  # noqa: E402
+from hyojo.core.model.database import load_database, read_landmarks_json  # noqa: E402
+from hyojo.core.model.model import build_model  # noqa: E402
 
 
 def main():

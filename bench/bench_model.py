@@ -19,8 +19,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import REPO, best_of, make_face_db, write_docs_section  # noqa: E402
 
 from hyojo import native  # noqa: E402
-from hyojo.core.database import load_database  # noqa: E402
-from hyojo.core.model import build_model  # noqa: E402
+from hyojo.core.model.database import load_database  # noqa: E402
+from hyojo.core.model.model import build_model  # noqa: E402
 
 
 def machine_line():

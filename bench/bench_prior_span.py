@@ -17,10 +17,10 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import make_face_db, write_docs_section  # noqa: E402
 from bench_registration_accuracy import FACE_END, ICT_MODEL, covered, face_frame  # noqa: E402
-from hyojo.core.face_fit import vertex_normals  # noqa: E402
+from hyojo.core.fit.face_fit import vertex_normals  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.registration import read_landmarks, register_files  # noqa: E402
-from hyojo.core.shape_prior import read_shape_prior  # noqa: E402
+from hyojo.core.scan.registration import read_landmarks, register_files  # noqa: E402
+from hyojo.core.scan.shape_prior import read_shape_prior  # noqa: E402
 
 # (modes, prior weight): the benchmark's 30 and more, up to all 100 the scans are made from
 PRIORS = ((30, 1.0), (50, 1.0), (70, 1.0), (100, 1.0), (100, 0.1))

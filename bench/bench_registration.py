@@ -14,8 +14,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import make_face_db, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.parallel import available_cores  # noqa: E402
-from hyojo.core.registration import read_landmarks, register_database, register_files, tracking_options  # noqa: E402
+from hyojo.core.scan.parallel import available_cores  # noqa: E402
+from hyojo.core.scan.registration import read_landmarks, register_database, register_files, tracking_options  # noqa: E402
 
 
 def subdivide(v, f):

@@ -24,13 +24,13 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import make_face_db, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
-from hyojo.core.database import Database, load_database  # noqa: E402
-from hyojo.core.evaluation import face_region  # noqa: E402
+from hyojo.core.model.database import Database, load_database  # noqa: E402
+from hyojo.core.model.evaluation import face_region  # noqa: E402
 from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
-from hyojo.core.model import build_model  # noqa: E402
-from hyojo.core.registration import in_start_frame, read_landmarks, register_files, tracking_options  # noqa: E402
-from hyojo.core.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
+from hyojo.core.model.model import build_model  # noqa: E402
+from hyojo.core.scan.registration import in_start_frame, read_landmarks, register_files, tracking_options  # noqa: E402
+from hyojo.core.scan.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
 
 FACE_END = 9409       # the ICT face region (vertices 0..9408)
 COVERED_MM = 2.0      # a true vertex counts when a scan point is this close: the scan saw it

@@ -8,9 +8,9 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import make_face_db, write_docs_section  # noqa: E402
-from hyojo.core.model import build_model  # noqa: E402
+from hyojo.core.model.model import build_model  # noqa: E402
 from hyojo.core.progress import ProgressLine  # noqa: E402
-from hyojo.core.registration import register_database  # noqa: E402
+from hyojo.core.scan.registration import register_database  # noqa: E402
 
 
 def main():

@@ -27,7 +27,7 @@ def mesh_db_dir(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def mesh_db(mesh_db_dir):
-    from hyojo.core.database import load_database
+    from hyojo.core.model.database import load_database
     return load_database(mesh_db_dir)
 
 

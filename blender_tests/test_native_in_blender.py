@@ -12,7 +12,7 @@ def test_runs_inside_blender():
 
 
 def test_model_in_blender_matches_eq3(mesh_db):
-    from hyojo.core.model import build_model
+    from hyojo.core.model.model import build_model
     model = build_model(mesh_db.without(["s011"]), method="linear")
     neutral = mesh_db.expression_mesh("s011", "neutral")
     info = model._m.transfer_info("a")

@@ -10,7 +10,7 @@ bpy = pytest.importorskip("bpy")
 import bmesh  # noqa: E402
 
 from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
-from hyojo.core.database import read_landmarks_json  # noqa: E402
+from hyojo.core.model.database import read_landmarks_json  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.naming import PRESETS  # noqa: E402
 
@@ -28,7 +28,7 @@ def addon():
 
 @pytest.fixture(scope="module")
 def model_path(tmp_path_factory, mesh_db):
-    from hyojo.core.model import build_model
+    from hyojo.core.model.model import build_model
     path = str(tmp_path_factory.mktemp("model") / "face.hyojo")
     build_model(mesh_db.without([HELD_OUT])).save(path)
     return path

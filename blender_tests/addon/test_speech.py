@@ -22,7 +22,7 @@ PAPER_WORDS = [  # word, vowel targets in order, number of lip closures
 def face(mesh_db, tmp_path_factory):
     import hyojo
     import hyojo.api as api
-    from hyojo.core.model import build_model
+    from hyojo.core.model.model import build_model
     hyojo.register()
     bpy.ops.wm.read_homefile(use_empty=True)
     path = str(tmp_path_factory.mktemp("speech") / "m.hyojo")

@@ -125,6 +125,6 @@ def test_damaged_model_file(tmp_path, small_db, capsys):
     assert cli.main(["info", "--model", str(bad)]) == 2
     assert "truncated" in capsys.readouterr().err
     with pytest.raises(HyojoError, match="not a Hyojo model"):
-        from hyojo.core.model import Model
+        from hyojo.core.model.model import Model
         (tmp_path / "fake.hyojo").write_bytes(b"import os; os.system('echo pwned')\n")
         Model.load(tmp_path / "fake.hyojo")

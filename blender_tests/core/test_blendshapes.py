@@ -8,8 +8,8 @@ import pytest
 from hyojo import cli
 from hyojo.core.errors import HyojoError
 from hyojo.core.meshio import read_mesh
-from hyojo.core.registration import read_landmarks, register_tracked
-from hyojo.core.shape_prior import read_blendshapes
+from hyojo.core.scan.registration import read_landmarks, register_tracked
+from hyojo.core.scan.shape_prior import read_blendshapes
 
 ICT_MODEL = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), os.pardir,
                          "shared", "corpus", "ict_face_model.npz")

@@ -3,7 +3,7 @@ import json
 import os
 
 from hyojo import cli
-from hyojo.core.evaluation import NO_TRANSFER, evaluate
+from hyojo.core.model.evaluation import NO_TRANSFER, evaluate
 
 
 def test_report_keys_ranges_and_transfer_beats_no_transfer(mesh_db):

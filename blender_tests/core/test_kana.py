@@ -1,10 +1,10 @@
-"""hyojo.core.kana: romaji (Hepburn, kunrei), hiragana and MeCab readings to katakana with spans."""
+"""hyojo.core.speech.kana: romaji (Hepburn, kunrei), hiragana and MeCab readings to katakana with spans."""
 import shutil
 
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.kana import read_text, romaji_to_katakana, to_katakana
+from hyojo.core.speech.kana import read_text, romaji_to_katakana, to_katakana
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 

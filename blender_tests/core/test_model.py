@@ -4,7 +4,7 @@ import pytest
 
 from hyojo.core.errors import HyojoError
 from hyojo.core.expressions import LEARNT_EXPRESSIONS
-from hyojo.core.model import Model, build_model
+from hyojo.core.model.model import Model, build_model
 
 HELD_OUT = ["s010", "s011"]
 

@@ -1,10 +1,10 @@
-"""hyojo.core.morae: morae from kana, romaji and kanji, with vowels, kinds, lip flags and spans."""
+"""hyojo.core.speech.morae: morae from kana, romaji and kanji, with vowels, kinds, lip flags and spans."""
 import shutil
 
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.morae import kana_for, segment, text_to_morae, vowels
+from hyojo.core.speech.morae import kana_for, segment, text_to_morae, vowels
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.parallel import run_reporting
-from hyojo.core.registration import register_database
+from hyojo.core.scan.parallel import run_reporting
+from hyojo.core.scan.registration import register_database
 
 
 @pytest.fixture

@@ -4,7 +4,7 @@ import os
 import numpy as np
 
 from hyojo.core.meshio import read_mesh
-from hyojo.core.registration import read_landmarks, register_files
+from hyojo.core.scan.registration import read_landmarks, register_files
 
 
 def _in_face_frame(points, truth):

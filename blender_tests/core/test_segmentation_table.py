@@ -4,7 +4,7 @@ gives the vowels and the lip closures expected, written from the kana chart, not
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.morae import text_to_morae
+from hyojo.core.speech.morae import text_to_morae
 
 # hiragana, Hepburn, kunrei (same when empty), vowel
 SYLLABLES = """

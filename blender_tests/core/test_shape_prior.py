@@ -7,8 +7,8 @@ import pytest
 from hyojo import cli
 from hyojo.core.errors import HyojoError
 from hyojo.core.meshio import read_mesh
-from hyojo.core.registration import read_landmarks, register_files
-from hyojo.core.shape_prior import read_shape_prior
+from hyojo.core.scan.registration import read_landmarks, register_files
+from hyojo.core.scan.shape_prior import read_shape_prior
 
 ICT_MODEL = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), os.pardir,
                          "shared", "corpus", "ict_face_model.npz")

@@ -1,4 +1,4 @@
-"""hyojo.core.timing: planned mora timing, VOICEVOX audio_query and .lab imports, and the CLI."""
+"""hyojo.core.speech.timing: planned mora timing, VOICEVOX audio_query and .lab imports, and the CLI."""
 import argparse
 import copy
 import json
@@ -7,8 +7,8 @@ import pytest
 
 from hyojo import cli_morae
 from hyojo.core.errors import HyojoError
-from hyojo.core.morae import text_to_morae, vowels
-from hyojo.core.timing import (CONSONANT_SHARE, MORAE_PER_SECOND_DEFAULT, PAUSE_MORAE, VOICEVOX_FRAME_RATE,
+from hyojo.core.speech.morae import text_to_morae, vowels
+from hyojo.core.speech.timing import (CONSONANT_SHARE, MORAE_PER_SECOND_DEFAULT, PAUSE_MORAE, VOICEVOX_FRAME_RATE,
                                attach_spans, plan_timing, read_lab, read_voicevox_query, timing_from_lab,
                                timing_from_voicevox, to_frame)
 
