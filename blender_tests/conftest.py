@@ -8,6 +8,7 @@ import pytest
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(os.path.dirname(REPO), "shared")
 MAKE_FACE_DB = os.path.join(SHARED, "tools", "make_face_db.py")
+ICT_FACE_MODEL = os.path.join(SHARED, "corpus", "ict_face_model.npz")
 sys.path.insert(0, os.path.join(REPO, "addon"))
 
 
@@ -35,3 +36,11 @@ def mesh_db(mesh_db_dir):
 def scan_db_dir(tmp_path_factory):
     """One subject's 8 simulated range scans (own topology, pose jitter, noise) with ground truth."""
     return make_face_db(tmp_path_factory.mktemp("db_scan") / "db", 1, "--kind", "scan")
+
+
+@pytest.fixture(scope="session")
+def ict_face_model():
+    """ICT-FaceKit's morphable model (identity modes and 53 expression blendshapes) as an .npz path."""
+    if not os.path.exists(ICT_FACE_MODEL):
+        pytest.skip("needs ../shared/corpus/ict_face_model.npz")
+    return ICT_FACE_MODEL

@@ -1,7 +1,9 @@
-"""The model on real ICT-derived faces: held-out subjects get recognisable, accurate expressions."""
+"""hyojo.core.model.model on real ICT-derived faces: held-out subjects get recognisable, accurate
+expressions; models save, load and refuse damaged files."""
 import numpy as np
 import pytest
 
+from hyojo import cli
 from hyojo.core.errors import HyojoError
 from hyojo.core.expressions import LEARNT_EXPRESSIONS
 from hyojo.core.model.model import Model, build_model
@@ -76,11 +78,38 @@ def test_save_load_round_trip(tmp_path, held_out_model, mesh_db):
 
 
 def test_views_share_model_memory(held_out_model):
+    # Each access views the model's own buffer: two accesses overlap, which no copy would.
+    for name in ("basis", "mean_displacement", "template_vertices"):
+        first, second = getattr(held_out_model, name), getattr(held_out_model, name)
+        assert not first.flags.owndata and np.shares_memory(first, second), name
     basis = held_out_model.basis
-    assert not basis.flags.owndata and not basis.flags.writeable or basis.base is not None
+    if basis.flags.writeable:  # and what is written through one view, the next one sees
+        kept = float(basis[0, 0, 0])
+        try:
+            basis[0, 0, 0] = kept + 1.0
+            assert held_out_model.basis[0, 0, 0] == np.float32(kept + 1.0)
+        finally:
+            basis[0, 0, 0] = kept
     assert basis.shape[1:] == (held_out_model.vertex_count, 3)
     flat = basis.reshape(len(basis), -1)
     np.testing.assert_allclose(flat @ flat.T, np.eye(len(basis)), atol=1e-4)
+
+
+def test_damaged_model_file(tmp_path, held_out_model, capsys):
+    out = tmp_path / "model.hyojo"
+    held_out_model.save(out)
+    data = bytearray(out.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    bad = tmp_path / "bad.hyojo"
+    bad.write_bytes(bytes(data))
+    assert cli.main(["info", "--model", str(bad)]) == 2
+    assert "bad.hyojo" in capsys.readouterr().err
+    bad.write_bytes(out.read_bytes()[:1000])
+    assert cli.main(["info", "--model", str(bad)]) == 2
+    assert "truncated" in capsys.readouterr().err
+    with pytest.raises(HyojoError, match="not a Hyojo model"):
+        (tmp_path / "fake.hyojo").write_bytes(b"import os; os.system('echo pwned')\n")
+        Model.load(tmp_path / "fake.hyojo")
 
 
 def test_wrong_inputs_are_named(held_out_model):

@@ -1,4 +1,4 @@
-"""Bad databases and files: each a clear error naming the file or subject, and no output written."""
+"""hyojo.core.model.database: plain folders and manifests load; bad databases and files each give a clear\nerror naming the file or subject, and no model is written."""
 import json
 import os
 import shutil
@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from hyojo import cli
-from hyojo.core.errors import HyojoError
 from hyojo.core.meshio import read_mesh, write_mesh
 
 EXPRESSIONS = ["neutral", "a", "i", "u", "e", "o", "smile_closed", "smile_open"]
@@ -110,21 +109,3 @@ def test_subject_lacking_an_expression_is_skipped_and_said(small_db, tmp_path, c
     out = tmp_path / "model.hyojo"
     assert cli.main(["build-model", "--db", str(small_db), "--out", str(out), "--quiet"]) == 0
     assert "subject s001 lacks u" in capsys.readouterr().err
-
-
-def test_damaged_model_file(tmp_path, small_db, capsys):
-    out = tmp_path / "model.hyojo"
-    assert cli.main(["build-model", "--db", str(small_db), "--out", str(out), "--quiet"]) == 0
-    data = bytearray(out.read_bytes())
-    data[len(data) // 2] ^= 0xFF
-    bad = tmp_path / "bad.hyojo"
-    bad.write_bytes(bytes(data))
-    assert cli.main(["info", "--model", str(bad)]) == 2
-    assert "bad.hyojo" in capsys.readouterr().err
-    bad.write_bytes(out.read_bytes()[:1000])
-    assert cli.main(["info", "--model", str(bad)]) == 2
-    assert "truncated" in capsys.readouterr().err
-    with pytest.raises(HyojoError, match="not a Hyojo model"):
-        from hyojo.core.model.model import Model
-        (tmp_path / "fake.hyojo").write_bytes(b"import os; os.system('echo pwned')\n")
-        Model.load(tmp_path / "fake.hyojo")

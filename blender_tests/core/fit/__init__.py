@@ -1,0 +1,1 @@
+"""Tests of hyojo.core.fit, one file per module."""

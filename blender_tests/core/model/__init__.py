@@ -1,0 +1,1 @@
+"""Tests of hyojo.core.model, one file per module."""

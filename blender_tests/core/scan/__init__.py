@@ -1,0 +1,1 @@
+"""Tests of hyojo.core.scan, one file per module."""

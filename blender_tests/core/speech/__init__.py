@@ -1,0 +1,1 @@
+"""Tests of hyojo.core.speech, one file per module."""
