@@ -48,8 +48,8 @@ def build(args):
     result = {"text": args.text}
     if read is not None and imported and not timing.attach_spans(timeline, read):
         sys.stderr.write("morae: TEXT reads as %d morae but %s has %d; source spans index %s's own kana\n"
-                         % (sum(m.kind != "pause" for m in read), imported,
-                            sum(t.mora.kind != "pause" and not t.added for t in timeline.morae), imported))
+                         % (sum(not m.is_pause for m in read), imported,
+                            sum(not t.mora.is_pause and not t.added for t in timeline.morae), imported))
         result["text_vowels"] = " ".join(vowels(read))
     result["rate"] = None if imported else (timing.MORAE_PER_SECOND_DEFAULT if args.rate is None else args.rate)
     result.update(timeline.to_dict())

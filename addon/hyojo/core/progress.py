@@ -11,7 +11,6 @@ class ProgressLine:
         self.label = label
         self.stream = stream or sys.stderr
         self.tty = getattr(self.stream, "isatty", lambda: False)()
-        self.last_text = None
         self.last_stage = None
         self.last_time = 0.0
 
@@ -30,7 +29,7 @@ class ProgressLine:
             self.last_stage = stage
             self.stream.write("%s: %3d%% %s\n" % (self.label, round(100 * fraction), text))
         self.stream.flush()
-        self.last_text, self.last_time = text, now
+        self.last_time = now
 
 
 def scaled(progress, lo, hi):

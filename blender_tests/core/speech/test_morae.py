@@ -113,7 +113,7 @@ def test_long_vowel_mark_repeats_the_vowel():
 
 def test_pauses():
     morae = text_to_morae("アメ、アメ。アメ アメ!? アメ", keep_edge_pauses=True)
-    pauses = [(m.text, m.source_span) for m in morae if m.kind == "pause"]
+    pauses = [(m.text, m.source_span) for m in morae if m.is_pause]
     assert pauses == [("、", (2, 3)), ("。", (5, 6)), (" ", (8, 9)), ("。", (11, 14))]  # "!? " is one long pause
     edged = text_to_morae("、アメ。", keep_edge_pauses=True)
     assert [m.kind for m in edged] == ["pause", "vowel", "cv", "pause"]
@@ -205,7 +205,7 @@ WORDS = [  # text, vowels ("-" for ン and ッ), closures
 
 @pytest.mark.parametrize("text, vowels, closures", WORDS, ids=[w[0] for w in WORDS])
 def test_words(text, vowels, closures):
-    morae = [m for m in text_to_morae(text) if m.kind != "pause"]
+    morae = [m for m in text_to_morae(text) if not m.is_pause]
     got = "".join(m.vowel if m.kind in ("cv", "vowel", "long") else "-" for m in morae)
     assert got == vowels, (text, [(m.text, m.kind, m.vowel) for m in morae])
     assert sum(m.bilabial_closure for m in morae) == closures, (text, [(m.text, m.bilabial_closure) for m in morae])

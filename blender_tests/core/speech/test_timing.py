@@ -127,7 +127,7 @@ def test_voicevox_engine_rounding_and_options():
     assert timeline.morae[-1].mora.text == "テ"
     query = copy.deepcopy(QUERY)
     query.update(pauseLength=0.5, pauseLengthScale=2.0, speedScale=1.0)
-    pause = [t for t in timing_from_voicevox(query, engine_rounding=False).morae if t.mora.kind == "pause"][0]
+    pause = [t for t in timing_from_voicevox(query, engine_rounding=False).morae if t.mora.is_pause][0]
     assert pause.end - pause.start == pytest.approx(1.0)
 
 

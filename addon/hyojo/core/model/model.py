@@ -9,7 +9,6 @@ import numpy as np
 
 from ... import native
 from ..errors import HyojoError, native_call
-from ..expressions import LEARNT_EXPRESSIONS
 from ..progress import scaled
 
 METHODS = ("rbf", "linear", "lda")
@@ -127,10 +126,6 @@ class Model:
         """Probabilities of each expression for `face` relative to the same person's `neutral`."""
         d = self._face(face, "face") - self._face(neutral, "neutral")
         p = native_call(self._m.classify, d)
-        return dict(zip(self.expressions, (float(x) for x in p)))
-
-    def classify_displacement(self, displacement):
-        p = native_call(self._m.classify, self._face(displacement, "displacement"))
         return dict(zip(self.expressions, (float(x) for x in p)))
 
 

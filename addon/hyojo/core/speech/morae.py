@@ -151,7 +151,7 @@ def segment(kana, spans=None, source=None):
         prev = morae[-1] if morae else None
         if ch in PAUSES:
             pause = PAUSES[ch]
-            if prev and prev.kind == "pause":
+            if prev and prev.is_pause:
                 if PAUSE_STRENGTH[pause] > PAUSE_STRENGTH[prev.text]:
                     prev.text = pause
                 prev.source_span = (prev.source_span[0], span[1])
@@ -175,14 +175,14 @@ def segment(kana, spans=None, source=None):
                 prev.consonant, prev.vowel, prev.kind = joined, vowel, "cv" if joined else "vowel"
                 prev.bilabial_closure, prev.rounded = bilabial, rounded
                 prev.source_span = (prev.source_span[0], span[1])
-            elif prev and prev.vowel == vowel and prev.kind != "pause":
+            elif prev and prev.vowel == vowel and not prev.is_pause:
                 morae.append(make_mora(ch, "", vowel, "long", span))
             else:
                 # a stray small kana is said as its full-size self
                 morae.append(make_mora(ch, "y" if ch in SMALL_Y else "", vowel, "cv" if ch in SMALL_Y else "vowel",
                                        span))
         elif ch in LONG_MARKS:
-            if not prev or prev.kind == "pause":
+            if not prev or prev.is_pause:
                 raise HyojoError("the long vowel mark %r %s follows no vowel" % (ch, where(k)))
             morae.append(make_mora("ー", "", prev.vowel, "long", span))
         elif ch in "ヽヾ":
@@ -213,9 +213,9 @@ def text_to_morae(text, mecab=None, keep_edge_pauses=False):
         raise HyojoError("the text to read must be a string, got %s" % type(text).__name__)
     morae = segment(read_text(text, mecab), source=text)
     if not keep_edge_pauses:
-        while morae and morae[0].kind == "pause":
+        while morae and morae[0].is_pause:
             morae.pop(0)
-        while morae and morae[-1].kind == "pause":
+        while morae and morae[-1].is_pause:
             morae.pop()
     return morae
 

@@ -86,7 +86,7 @@ def mouth_targets(timeline) -> List[Target]:
                 out.append(Target(tm.start + 0.5 * length, np.zeros(len(CHANNELS)), "closure", k))
             else:
                 out.append(Target(tm.start + 0.5 * length, SOKUON_SHARE * previous, "hold", k))
-        elif m.kind == "pause":
+        elif m.is_pause:
             share = 0.0 if length >= SHORT_PAUSE_SECONDS else 0.5
             out.append(Target(tm.start + 0.5 * length, share * previous, "rest", k))
             previous = share * previous

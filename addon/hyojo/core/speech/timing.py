@@ -111,7 +111,7 @@ def plan_timing(morae, rate=MORAE_PER_SECOND_DEFAULT, fps=24, pause_morae=None, 
     beat = 1.0 / rate
     out, t = [], float(start)
     for k, mora in enumerate(morae):
-        if mora.kind == "pause":
+        if mora.is_pause:
             if mora.text not in weights:
                 raise HyojoError("pause %r (mora %d) has no length; give it one in pause_morae" % (mora.text, k))
             length = weights[mora.text] * beat
@@ -211,7 +211,7 @@ def timing_from_voicevox(query, fps=24, upspeak=True, engine_rounding=True, name
                                    True])
         if phrase.get("pause_mora") is not None:
             mora, (c, v), pitch = _voicevox_mora(phrase["pause_mora"], where + ".pause_mora")
-            if mora.kind == "pause":
+            if mora.is_pause:
                 v = (pause_length if pause_length is not None else v) * pause_scale
             phrase_entries.append([mora, c, v, pitch, False])
         entries.extend(phrase_entries)
@@ -355,8 +355,8 @@ def attach_spans(timeline, morae):
     エイゾウ and the voice says エーゾー; that is the voice's right. Added morae (a question's
     rise) take the span of the mora they extend.
     """
-    timed = [t for t in timeline.morae if t.mora.kind != "pause" and not t.added]
-    spoken = [m for m in morae if m.kind != "pause"]
+    timed = [t for t in timeline.morae if not t.mora.is_pause and not t.added]
+    spoken = [m for m in morae if not m.is_pause]
     if len(timed) != len(spoken):
         return False
     for t, m in zip(timed, spoken):
