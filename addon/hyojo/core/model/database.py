@@ -162,34 +162,29 @@ def _files_from_folder(root):
     return order, files, template, landmarks if os.path.exists(landmarks) else None, None
 
 
-def scan_database_folder(root):
-    """What a database folder holds, without reading meshes: (subjects, {(subject, expression): path})."""
-    root = os.fspath(root)
+def _database_files(root, allow_scans=False):
+    """(subjects, files, template mesh, template landmarks, units) of a manifest or a plain folder."""
     if not os.path.isdir(root):
         raise HyojoError("%s: database folder not found" % root)
     if os.path.exists(os.path.join(root, "manifest.json")):
-        order, files = _files_from_manifest(root, allow_scans=True)[:2]
-    else:
-        order, files = _files_from_folder(root)[:2]
-    return order, files
+        return _files_from_manifest(root, allow_scans)
+    return _files_from_folder(root)
+
+
+def scan_database_folder(root):
+    """What a database folder holds, without reading meshes: (subjects, {(subject, expression): path})."""
+    return _database_files(os.fspath(root), allow_scans=True)[:2]
 
 
 def load_database(root, progress=None, jobs=2):
     """Read every mesh of a database folder. Raises HyojoError naming the file or subject at fault."""
     root = os.fspath(root)
-    if not os.path.isdir(root):
-        raise HyojoError("%s: database folder not found" % root)
-    if os.path.exists(os.path.join(root, "manifest.json")):
-        order, files, template_mesh, template_landmarks, units = _files_from_manifest(root)
-    else:
-        order, files, template_mesh, template_landmarks, units = _files_from_folder(root)
+    order, files, template_mesh, template_landmarks, units = _database_files(root)
     if not files:
         raise HyojoError("%s: no meshes found (expected manifest.json or SUBJECT_EXPRESSION.obj|ply files)" % root)
     for subject in order:
         if (subject, "neutral") not in files:
             raise HyojoError("%s: subject %s has no neutral mesh; add one or remove the subject" % (root, subject))
-    missing = {s: [e for e in LEARNT_EXPRESSIONS if (s, e) not in files] for s in order}
-    missing = {s: m for s, m in missing.items() if m}
     if len(order) < 2:
         raise HyojoError("%s: a model needs at least 2 subjects with a neutral, found %d" % (root, len(order)))
 
@@ -216,16 +211,26 @@ def load_database(root, progress=None, jobs=2):
             topology = template
     landmarks = read_landmarks_json(template_landmarks)[0] if template_landmarks else None
 
-    expression_keys = [k for k in keys if k[1] != "neutral"]
+    vertices = {key: mesh.vertices for key, mesh in meshes.items()}
+    return database_from_vertices(
+        root, order, vertices, Mesh(topology.vertices, topology.face_offsets, topology.face_indices, topology.colors),
+        landmarks=landmarks, units=units or "cm")
+
+
+def database_from_vertices(root, subjects, vertices, topology, landmarks=None, units="cm"):
+    """A Database from {(subject, expression): (V, 3) vertices} holding every subject's neutral;
+    the expressions a subject lacks are listed in `missing`."""
+    expression_keys = [(s, e) for s in subjects for e in LEARNT_EXPRESSIONS if (s, e) in vertices]
+    missing = {s: [e for e in LEARNT_EXPRESSIONS if (s, e) not in vertices] for s in subjects}
     return Database(
         root=root,
-        subjects=list(order),
-        neutrals=np.stack([meshes[(s, "neutral")].vertices for s in order]),
-        expressions=np.stack([meshes[k].vertices for k in expression_keys]),
-        subject_of=np.array([order.index(s) for s, _ in expression_keys], np.int32),
+        subjects=list(subjects),
+        neutrals=np.stack([vertices[(s, "neutral")] for s in subjects]),
+        expressions=np.stack([vertices[k] for k in expression_keys]),
+        subject_of=np.array([subjects.index(s) for s, _ in expression_keys], np.int32),
         expression_of=np.array([LEARNT_EXPRESSIONS.index(e) for _, e in expression_keys], np.int32),
-        topology=Mesh(topology.vertices, topology.face_offsets, topology.face_indices, topology.colors),
+        topology=topology,
         landmarks=landmarks,
-        units=units or "cm",
-        missing=missing,
+        units=units,
+        missing={s: m for s, m in missing.items() if m},
     )

@@ -21,6 +21,7 @@ REGION_SHARE of the largest (on the ICT corpus: mouth, jaw, cheeks, lower lids).
 import numpy as np
 
 from ..expressions import LEARNT_EXPRESSIONS
+from ..scan.units import MM_PER_UNIT
 from .model import build_model
 
 PAPER_WORDS = ["大学", "アメリカ", "イタリア", "キネクト", "ウミガメ", "ブラジル", "映像", "エジプト", "ソビエト", "法政"]
@@ -101,81 +102,107 @@ def evaluate(db, methods=("rbf", "linear", "lda"), strengths=(0.0, 0.5, 1.0, 2.0
              max_subjects=None):
     """Leave-one-subject-out over `db`; returns the report dict (see the module docstring)."""
     region = face_region(db)
-    labels_all = db.expression_of
-    disp_all = db.expressions - db.neutrals[db.subject_of]
     subjects = db.subjects[:max_subjects] if max_subjects else db.subjects
-    variants = list(methods) + ([NO_TRANSFER] if methods else [])
-    k = len(LEARNT_EXPRESSIONS)
-    confusion = {v: {q: np.zeros((k, k), int) for q in strengths} for v in variants}
-    score = {v: {q: [] for q in strengths} for v in variants}
-    errors = {v: {q: {"mean_mm": [], "p95_mm": [], "relative": []} for q in strengths} for v in variants}
-    ceiling = np.zeros((k, k), int)
-    tracks = word_tracks() if words else []
-    word_confusion = {v: np.zeros((len(PAPER_WORDS), len(PAPER_WORDS)), int) for v in methods}
-    to_mm = 10.0 if db.units == "cm" else 1.0
+    tally = _Tally(methods, strengths, region, MM_PER_UNIT.get(db.units, 1.0), word_tracks() if words else [])
     for n, subject in enumerate(subjects):
-        s = db.subjects.index(subject)
-        train = db.without([subject])
-        train_rows = db.subject_of != s
-        observer = NearestMeanObserver(disp_all[train_rows], labels_all[train_rows], region)
-        real = {e: db.expression_mesh(subject, e) for e in LEARNT_EXPRESSIONS}
-        neutral = db.expression_mesh(subject, "neutral")
-        for c, e in enumerate(LEARNT_EXPRESSIONS):
-            if real[e] is not None:
-                ceiling[c, int(np.argmax(observer.probabilities(real[e] - neutral)))] += 1
-        real_disp = {e: (real[e] - neutral) if real[e] is not None else None for e in LEARNT_EXPRESSIONS}
-        for method in methods:
-            model = build_model(train, method=method)
-            for variant in (method, NO_TRANSFER) if method == methods[0] else (method,):
-                for q in strengths:
-                    for c, e in enumerate(LEARNT_EXPRESSIONS):
-                        if real_disp[e] is None:
-                            continue
-                        d = model.displacement(e, 0.0 if variant == NO_TRANSFER else q)
-                        p = observer.probabilities(d)
-                        confusion[variant][q][c, int(np.argmax(p))] += 1
-                        score[variant][q].append(observer.margin(d, c))
-                        dist = np.linalg.norm(d[region] - real_disp[e][region], axis=1) * to_mm
-                        errors[variant][q]["mean_mm"].append(float(dist.mean()))
-                        errors[variant][q]["p95_mm"].append(float(np.percentile(dist, 95)))
-                        errors[variant][q]["relative"].append(
-                            float(np.linalg.norm(d[region] - real_disp[e][region]) / max(np.linalg.norm(real_disp[e][region]), 1e-12)))
-            if words and all(v is not None for v in real_disp.values()):
-                gen = np.stack([model.displacement(e, 1.0)[region].ravel() for e in LEARNT_EXPRESSIONS])
-                ref = np.stack([real_disp[e][region].ravel() for e in LEARNT_EXPRESSIONS])
-                # Trajectories in the 7-D space of the subject's real expressions (least squares).
-                basis = np.linalg.pinv(ref.T)
-                references = [(w @ ref) @ basis.T for w in tracks]
-                for i, w in enumerate(tracks):
-                    clip = (w @ gen) @ basis.T
-                    word_confusion[method][i, int(np.argmin([_dtw(clip, r) for r in references]))] += 1
+        tally.hold_out(db, subject)
         if progress:
             progress((n + 1) / len(subjects), "held out %s" % subject)
+    return tally.report(db, len(subjects))
 
-    def pct(m):
-        rows = m.sum(axis=1, keepdims=True)
-        return np.round(100.0 * m / np.maximum(rows, 1), 1).tolist()
 
-    report = {
-        "database": {"root": db.root, "subjects": len(db.subjects), "held_out": len(subjects),
-                     "region_vertices": int(len(region)), "units": db.units},
-        "expressions": list(LEARNT_EXPRESSIONS), "methods": list(methods), "strengths": list(strengths),
-        "ceiling_real_expressions": {"confusion_percent": pct(ceiling),
-                                     "accuracy": float(np.trace(ceiling) / max(ceiling.sum(), 1))},
-        "observer": {v: {str(q): {"confusion_percent": pct(confusion[v][q]),
-                                  "accuracy": float(np.trace(confusion[v][q]) / max(confusion[v][q].sum(), 1)),
-                                  "mean_margin": float(np.mean(score[v][q])) if score[v][q] else None}
-                         for q in strengths} for v in variants},
-        "generation_error": {v: {str(q): {key: float(np.mean(vals)) if vals else None
-                                          for key, vals in errors[v][q].items()} for q in strengths}
-                             for v in variants},
-        "paper": {"table1_motion_capture_percent": PAPER_TABLE_1_MOTION_CAPTURE,
-                  "table2_impression_transfer_percent": PAPER_TABLE_2_TRANSFER,
-                  "table3_words_diagonal_percent": PAPER_TABLE_3_WORDS_DIAGONAL},
-    }
-    if words:
-        report["words"] = {"words": PAPER_WORDS,
-                           **{m: {"confusion_percent": pct(word_confusion[m]),
-                                  "accuracy": float(np.trace(word_confusion[m]) / max(word_confusion[m].sum(), 1))}
-                              for m in methods}}
-    return report
+def _percent(matrix):
+    """A confusion matrix in percent of each row (rows shown, columns chosen)."""
+    rows = matrix.sum(axis=1, keepdims=True)
+    return np.round(100.0 * matrix / np.maximum(rows, 1), 1).tolist()
+
+
+def _accuracy(matrix):
+    return float(np.trace(matrix) / max(matrix.sum(), 1))
+
+
+class _Tally:
+    """The observers' counts, margins and generation errors, summed over the held-out subjects."""
+
+    def __init__(self, methods, strengths, region, to_mm, tracks):
+        self.methods, self.strengths, self.region = list(methods), strengths, region
+        self.to_mm, self.tracks = to_mm, tracks  # tracks: the paper words' key weights; none skips the word test
+        self.variants = self.methods + ([NO_TRANSFER] if methods else [])
+        k = len(LEARNT_EXPRESSIONS)
+        self.confusion = {v: {q: np.zeros((k, k), int) for q in strengths} for v in self.variants}
+        self.score = {v: {q: [] for q in strengths} for v in self.variants}
+        self.errors = {v: {q: {"mean_mm": [], "p95_mm": [], "relative": []} for q in strengths} for v in self.variants}
+        self.ceiling = np.zeros((k, k), int)
+        self.word_confusion = {v: np.zeros((len(PAPER_WORDS), len(PAPER_WORDS)), int) for v in self.methods}
+
+    def hold_out(self, db, subject):
+        """Models from the other subjects, scored on this one's real expressions."""
+        s = db.subjects.index(subject)
+        train_rows = db.subject_of != s
+        displacements = db.expressions - db.neutrals[db.subject_of]
+        observer = NearestMeanObserver(displacements[train_rows], db.expression_of[train_rows], self.region)
+        neutral = db.expression_mesh(subject, "neutral")
+        real = {e: db.expression_mesh(subject, e) for e in LEARNT_EXPRESSIONS}
+        real_disp = {e: (real[e] - neutral) if real[e] is not None else None for e in LEARNT_EXPRESSIONS}
+        for c, e in enumerate(LEARNT_EXPRESSIONS):
+            if real_disp[e] is not None:
+                self.ceiling[c, int(np.argmax(observer.probabilities(real_disp[e])))] += 1
+        train = db.without([subject])
+        for method in self.methods:
+            model = build_model(train, method=method)
+            for variant in (method, NO_TRANSFER) if method == self.methods[0] else (method,):
+                self._generated(variant, model, observer, real_disp)
+            if self.tracks and all(v is not None for v in real_disp.values()):
+                self._words(method, model, real_disp)
+
+    def _generated(self, variant, model, observer, real_disp):
+        region = self.region
+        for q in self.strengths:
+            for c, e in enumerate(LEARNT_EXPRESSIONS):
+                if real_disp[e] is None:
+                    continue
+                d = model.displacement(e, 0.0 if variant == NO_TRANSFER else q)
+                self.confusion[variant][q][c, int(np.argmax(observer.probabilities(d)))] += 1
+                self.score[variant][q].append(observer.margin(d, c))
+                dist = np.linalg.norm(d[region] - real_disp[e][region], axis=1) * self.to_mm
+                errors = self.errors[variant][q]
+                errors["mean_mm"].append(float(dist.mean()))
+                errors["p95_mm"].append(float(np.percentile(dist, 95)))
+                errors["relative"].append(float(np.linalg.norm(d[region] - real_disp[e][region])
+                                                / max(np.linalg.norm(real_disp[e][region]), 1e-12)))
+
+    def _words(self, method, model, real_disp):
+        """Each word keyed with the generated shapes, labelled by the nearest real-shape reference."""
+        gen = np.stack([model.displacement(e, 1.0)[self.region].ravel() for e in LEARNT_EXPRESSIONS])
+        ref = np.stack([real_disp[e][self.region].ravel() for e in LEARNT_EXPRESSIONS])
+        # Trajectories in the 7-D space of the subject's real expressions (least squares).
+        basis = np.linalg.pinv(ref.T)
+        references = [(w @ ref) @ basis.T for w in self.tracks]
+        for i, w in enumerate(self.tracks):
+            clip = (w @ gen) @ basis.T
+            self.word_confusion[method][i, int(np.argmin([_dtw(clip, r) for r in references]))] += 1
+
+    def report(self, db, held_out):
+        strengths, variants = self.strengths, self.variants
+        report = {
+            "database": {"root": db.root, "subjects": len(db.subjects), "held_out": held_out,
+                         "region_vertices": int(len(self.region)), "units": db.units},
+            "expressions": list(LEARNT_EXPRESSIONS), "methods": self.methods, "strengths": list(strengths),
+            "ceiling_real_expressions": {"confusion_percent": _percent(self.ceiling),
+                                         "accuracy": _accuracy(self.ceiling)},
+            "observer": {v: {str(q): {"confusion_percent": _percent(self.confusion[v][q]),
+                                      "accuracy": _accuracy(self.confusion[v][q]),
+                                      "mean_margin": float(np.mean(self.score[v][q])) if self.score[v][q] else None}
+                             for q in strengths} for v in variants},
+            "generation_error": {v: {str(q): {key: float(np.mean(vals)) if vals else None
+                                              for key, vals in self.errors[v][q].items()} for q in strengths}
+                                 for v in variants},
+            "paper": {"table1_motion_capture_percent": PAPER_TABLE_1_MOTION_CAPTURE,
+                      "table2_impression_transfer_percent": PAPER_TABLE_2_TRANSFER,
+                      "table3_words_diagonal_percent": PAPER_TABLE_3_WORDS_DIAGONAL},
+        }
+        if self.tracks:
+            report["words"] = {"words": PAPER_WORDS,
+                               **{m: {"confusion_percent": _percent(self.word_confusion[m]),
+                                      "accuracy": _accuracy(self.word_confusion[m])} for m in self.methods}}
+        return report

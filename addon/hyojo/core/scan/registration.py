@@ -6,12 +6,15 @@ paper's normalised frame (pupils on x, glabella at the origin, glabella-subnasal
 for build_model. The geometry work is native (native/core/src/registration/).
 """
 import os
+from dataclasses import dataclass
+from typing import Optional
+
 import numpy as np
 
 from ... import native
-from ..model.database import Database, landmarks_file_for, scan_database_folder
+from ..model.database import database_from_vertices, landmarks_file_for, scan_database_folder
 from ..errors import HyojoError, native_call
-from ..expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
+from ..expressions import ALL_EXPRESSIONS
 from ..meshio import Mesh, read_mesh
 from .parallel import available_cores, run_reporting
 from .shape_prior import Blendshapes, ShapePrior, read_blendshapes, read_shape_prior
@@ -117,26 +120,48 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     is tracked. `jobs` subjects are registered at a time (default: one per core), each scan on its
     share of the cores; the results do not depend on it. Progress is reported from the calling
     thread, one step per scan."""
-    template = read_mesh(template_path)
-    template_landmarks = read_landmarks(template_landmarks_path)
-    if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
-        shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2], shape_prior_modes,
-                                       shape_prior_weight)
-    if blendshapes is not None and not track:
-        raise HyojoError("blendshapes are fitted on each subject's neutral while tracking; they need track=True")
-    if blendshapes is not None and not isinstance(blendshapes, Blendshapes):
-        blendshapes = read_blendshapes(blendshapes, template.vertex_count, template_landmarks[2])
+    setup = _DatabaseRegistration.read(template_path, template_landmarks_path, track, shape_prior, shape_prior_modes,
+                                       shape_prior_weight, blendshapes)
     if jobs is not None and (not isinstance(jobs, int) or jobs < 1):
         raise HyojoError("jobs must be a whole number of 1 or more (it is %r)" % (jobs,))
     subjects, files = scan_database_folder(root)
     keys = [(s, e) for s in subjects for e in ALL_EXPRESSIONS if (s, e) in files]
-    cores = available_cores()
-    jobs = max(1, min(jobs or cores, len(subjects)))
-    # The ICP's factorisation runs on one core, so several scans at a time use the cores better
-    # than one scan on all of them.
-    threads = max(1, cores // jobs) if jobs > 1 else 0
+    jobs, setup.threads = _share_cores(jobs, len(subjects))
+    tasks = [lambda report, subject=subject: setup.register_subject(subject, files, report) for subject in subjects]
+    results, reports, failures, in_neutral_frame = _collect(run_reporting(tasks, jobs), keys, progress)
+    if failures and not skip_failed:
+        raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
+            "%s/%s: %s" % (s, e, msg) for (s, e), msg in sorted(failures.items()))))
+    db = _registered_database(root, subjects, results, in_neutral_frame, setup.template, setup.template_landmarks)
+    return db, reports, failures
 
-    def register_subject(subject, report):
+
+@dataclass
+class _DatabaseRegistration:
+    """What every scan of a database is registered with, and how one subject's scans are done."""
+    template: Mesh
+    template_landmarks: tuple          # (names, points, units)
+    track: bool
+    shape_prior: Optional[ShapePrior]
+    blendshapes: Optional[Blendshapes]
+    threads: int = 0                   # per scan; 0: all the cores
+
+    @classmethod
+    def read(cls, template_path, template_landmarks_path, track, shape_prior, shape_prior_modes, shape_prior_weight,
+             blendshapes):
+        """The template, its landmarks and the priors (paths are read, in the template's units)."""
+        template = read_mesh(template_path)
+        template_landmarks = read_landmarks(template_landmarks_path)
+        if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
+            shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2],
+                                           shape_prior_modes, shape_prior_weight)
+        if blendshapes is not None and not track:
+            raise HyojoError("blendshapes are fitted on each subject's neutral while tracking; they need track=True")
+        if blendshapes is not None and not isinstance(blendshapes, Blendshapes):
+            blendshapes = read_blendshapes(blendshapes, template.vertex_count, template_landmarks[2])
+        return cls(template, template_landmarks, track, shape_prior, blendshapes)
+
+    def register_subject(self, subject, files, report):
         """Registers one subject's scans, neutral first; reports (key, result, error, vertices in
         the neutral's frame) for each."""
         neutral = None
@@ -144,17 +169,17 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
             key = (subject, expression)
             if key not in files:
                 continue
-            options = {"threads": threads}
-            tracked = track and expression != "neutral" and neutral is not None
+            options = {"threads": self.threads}
+            tracked = self.track and expression != "neutral" and neutral is not None
             if tracked:
-                options.update(tracking_options(neutral, files[key], blendshapes))
+                options.update(tracking_options(neutral, files[key], self.blendshapes))
             result, error, aligned = None, None, None
-            if track and expression != "neutral" and neutral is None and (subject, "neutral") in files:
+            if self.track and expression != "neutral" and neutral is None and (subject, "neutral") in files:
                 error = "not registered: the neutral scan of %s failed" % subject
             else:
                 try:
-                    result = register_files(template, template_landmarks, files[key], shape_prior=shape_prior,
-                                            **options)
+                    result = register_files(self.template, self.template_landmarks, files[key],
+                                            shape_prior=self.shape_prior, **options)
                 except HyojoError as exc:
                     error = str(exc)
             if result is not None:
@@ -163,9 +188,21 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
                 aligned = in_start_frame(result) if tracked else result["vertices_normalized"]
             report((key, result, error, aligned))
 
+
+def _share_cores(jobs, subjects):
+    """(subjects registered at a time, threads per scan): one subject per core unless told."""
+    cores = available_cores()
+    jobs = max(1, min(jobs or cores, subjects))
+    # The ICP's factorisation runs on one core, so several scans at a time use the cores better
+    # than one scan on all of them.
+    return jobs, max(1, cores // jobs) if jobs > 1 else 0
+
+
+def _collect(reported, keys, progress):
+    """Gathers what the subjects report, a progress step per scan, into (results, reports, failures,
+    vertices in the neutral's frame), reports and failures in database order."""
     results, failures, reports, in_neutral_frame = {}, {}, {}, {}
-    tasks = [lambda report, subject=subject: register_subject(subject, report) for subject in subjects]
-    for done, (key, result, error, vertices) in enumerate(run_reporting(tasks, jobs), 1):
+    for done, (key, result, error, vertices) in enumerate(reported, 1):
         if error:
             failures[key] = error
         else:
@@ -178,27 +215,19 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     # In database order, whatever order the jobs finished in.
     reports = {k: reports[k] for k in keys if k in reports}
     failures = {k: failures[k] for k in keys if k in failures}
-    if failures and not skip_failed:
-        raise HyojoError("%d of %d scans failed to register: %s" % (len(failures), len(keys), "; ".join(
-            "%s/%s: %s" % (s, e, msg) for (s, e), msg in sorted(failures.items()))))
+    return results, reports, failures, in_neutral_frame
+
+
+def _registered_database(root, subjects, results, in_neutral_frame, template, template_landmarks):
+    """The Database of the subjects whose neutral registered, in the first neutral's normalised frame."""
     kept = [s for s in subjects if (s, "neutral") in results]
     if len(kept) < 2:
         raise HyojoError("%s: fewer than 2 subjects have a registered neutral scan" % root)
     units = {results[(s, "neutral")]["report"]["scan_units"] for s in kept}
     if len(units) > 1:
         raise HyojoError("%s: the scans mix units %s; convert them to one" % (root, ", ".join(sorted(units))))
-    expression_keys = [(s, e) for s in kept for e in LEARNT_EXPRESSIONS if (s, e) in results]
-    first = results[(kept[0], "neutral")]
     names, points, _ = template_landmarks
-    db = Database(
-        root=os.fspath(root), subjects=kept,
-        neutrals=np.stack([results[(s, "neutral")]["vertices_normalized"] for s in kept]),
-        expressions=np.stack([in_neutral_frame[k] for k in expression_keys]),
-        subject_of=np.array([kept.index(s) for s, _ in expression_keys], np.int32),
-        expression_of=np.array([LEARNT_EXPRESSIONS.index(e) for _, e in expression_keys], np.int32),
-        topology=Mesh(template.vertices, template.face_offsets, template.face_indices),
-        landmarks=dict(zip(names, _similarity_apply(first["template_to_normalized"], points).tolist())),
-        units=units.pop(),
-        missing={s: [e for e in LEARNT_EXPRESSIONS if (s, e) not in results] for s in kept
-                 if any((s, e) not in results for e in LEARNT_EXPRESSIONS)})
-    return db, reports, failures
+    to_normalized = results[(kept[0], "neutral")]["template_to_normalized"]
+    return database_from_vertices(
+        os.fspath(root), kept, in_neutral_frame, Mesh(template.vertices, template.face_offsets, template.face_indices),
+        landmarks=dict(zip(names, _similarity_apply(to_normalized, points).tolist())), units=units.pop())
