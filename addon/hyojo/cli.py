@@ -255,10 +255,11 @@ def cmd_evaluate(args):
     from .core.model.database import load_database
     from .core.model.evaluation import evaluate
     from .core.model.evaluation_report import write_report
+    from .core.model.model import METHODS
     methods = [m for m in args.methods.split(",") if m]
     for m in methods:
-        if m not in ("rbf", "linear", "lda"):
-            raise HyojoError("--methods: unknown method %r (use rbf, linear, lda)" % m)
+        if m not in METHODS:
+            raise HyojoError("--methods: unknown method %r (use %s)" % (m, ", ".join(METHODS)))
     try:
         strengths = [float(q) for q in args.strengths.split(",") if q]
     except ValueError:
@@ -290,18 +291,19 @@ def _add_prior_arguments(parser):
 
 
 def make_parser():
+    from .core.model.model import DEFAULT_VARIANCE, METHODS
     p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
     sub = p.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build-model", help="build a model from a database folder")
     b.add_argument("--db", required=True, help="database folder (manifest.json or SUBJECT_EXPRESSION.obj|ply)")
     b.add_argument("--out", required=True, help="model file to write (.hyojo)")
-    b.add_argument("--method", choices=("rbf", "linear", "lda"), default="rbf",
+    b.add_argument("--method", choices=METHODS, default="rbf",
                    help="transfer vectors: SVM with RBF kernel (default), linear SVM, or Fisher LDA")
     k = b.add_mutually_exclusive_group()
     k.add_argument("--components", type=int, default=0, help="number of PCA components")
-    k.add_argument("--variance", type=float, default=0.98,
-                   help="choose components to explain this share of variance (default 0.98)")
+    k.add_argument("--variance", type=float, default=DEFAULT_VARIANCE,
+                   help="choose components to explain this share of variance (default %g)" % DEFAULT_VARIANCE)
     b.add_argument("--C", type=float, default=0.0, help="SVM C (default: cross-validated)")
     b.add_argument("--gamma", type=float, default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
     b.add_argument("--delta", type=float, default=0.0,
@@ -390,7 +392,7 @@ def make_parser():
     ev = sub.add_parser("evaluate", help="leave-one-subject-out evaluation with machine observers")
     ev.add_argument("--db", required=True)
     ev.add_argument("--out-dir", required=True)
-    ev.add_argument("--methods", default="rbf,linear,lda")
+    ev.add_argument("--methods", default=",".join(METHODS))
     ev.add_argument("--strengths", default="0,0.5,1,2")
     ev.add_argument("--max-subjects", type=int, default=None, help="hold out only the first N subjects")
     ev.add_argument("--no-words", action="store_true", help="skip the ten-word DTW test")

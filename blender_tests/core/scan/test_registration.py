@@ -28,8 +28,8 @@ def test_register_one_scan(scan_db_dir, tmp_path, capsys):
     assert registered.vertex_count == len(truth) and registered.colors is not None
     r = json.loads(report.read_text())
     assert r["mean_distance_mm"] < 0.2 and r["landmark_mean_mm"] < 1.5
-    # Against the ground truth over the face (the accuracy target of 0.5 mm is not met yet; this
-    # guards what registration achieves today).
+    # Against the ground truth over the face: a bound just above what registration reaches on this
+    # scan, so that a loss of accuracy fails (the goal, 0.5 mm, is tighter still).
     error = np.linalg.norm(registered.vertices[FACE] - truth[FACE], axis=1) * MM_PER_CM
     assert np.median(error) < 2.5, np.median(error)
 

@@ -38,8 +38,8 @@ def test_prior_reduces_the_neutrals_sliding(scan_db_dir, template, ict_face_mode
     plain = register_files(mesh, landmarks, path)
     with_prior = register_files(mesh, landmarks, path, shape_prior=prior)
     (m0, p0), (m1, p1) = _error_vs_truth(plain, path), _error_vs_truth(with_prior, path)
-    # measured 1.31 / 3.30 mm plain, 0.61 / 1.36 mm with the prior (0.73 / 1.54 when the landmark
-    # noise also warped the fitted face)
+    # The prior about halves both the mean and the 95th-percentile error on this scan (from some 1.3 /
+    # 3.3 mm to 0.6 / 1.4 mm): the bounds ask for that, with room for the landmark noise.
     assert m1 < 0.55 * m0 and p1 < 0.5 * p0, (m0, p0, m1, p1)
     assert m1 < 0.7, m1
     assert with_prior["shape_prior_weights"].shape == (PRIOR_MODES,) and plain["shape_prior_weights"] is None

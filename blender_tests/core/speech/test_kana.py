@@ -58,20 +58,24 @@ def test_missing_mecab_says_what_to_install():
         read_text("大学", mecab="/nonexistent/mecab")
 
 
-def test_mecab_without_dictionary_says_what_to_install(tmp_path):
+def fake_mecab(tmp_path, script):
+    """An executable `mecab` that runs the given shell lines instead of MeCab."""
     fake = tmp_path / "mecab"
-    fake.write_text("#!/bin/sh\necho 'param.cpp(69) [ifs] no such file or directory: /usr/local/etc/mecabrc' >&2\n")
+    fake.write_text("#!/bin/sh\n" + script + "\n")
     fake.chmod(0o755)
+    return str(fake)
+
+
+def test_mecab_without_dictionary_says_what_to_install(tmp_path):
+    mecab = fake_mecab(tmp_path, "echo 'param.cpp(69) [ifs] no such file or directory: /usr/local/etc/mecabrc' >&2")
     with pytest.raises(HyojoError, match=r"mecabrc.*mecab-ipadic-utf8"):
-        read_text("大学", mecab=str(fake))
+        read_text("大学", mecab=mecab)
 
 
 def test_word_without_reading_is_named(tmp_path):
-    fake = tmp_path / "mecab"
-    fake.write_text("#!/bin/sh\ncat >/dev/null\nprintf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'\n")
-    fake.chmod(0o755)
+    mecab = fake_mecab(tmp_path, "cat >/dev/null\nprintf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'")
     with pytest.raises(HyojoError, match=r"no reading for '大学' at position 2 of 'ア、大学'"):
-        read_text("ア、大学", mecab=str(fake))
+        read_text("ア、大学", mecab=mecab)
 
 
 @needs_mecab

@@ -23,6 +23,9 @@ from ..errors import HyojoError, native_call
 FALLOFF_START = 0.04
 FALLOFF_END = 0.12
 FRAME_LANDMARKS = ("pupil_right", "pupil_left", "glabella", "subnasale")
+# A fitted rotation this close to an axis permutation is taken as that permutation: landmark noise
+# tilts a fit by a degree or so, while an artist's deliberate tilt is larger.
+SNAP_DEGREES = 2.0
 
 
 @dataclass
@@ -86,14 +89,14 @@ def vertex_normals(vertices, face_offsets, face_indices):
 
 def snapped_frame(s, r):
     """The fitted scale and rotation, snapped to a unit change (a power of ten) and, when within
-    2 degrees, to an axis permutation (Y-up <-> Z-up): a person's own size or a fit's small error
+    SNAP_DEGREES, to an axis permutation (Y-up <-> Z-up): a person's own size or a fit's small error
     must not scale or tilt the expression."""
     scale = 10.0 ** np.round(np.log10(s))
     nearest = np.zeros((3, 3))
     nearest[np.arange(3), np.abs(r).argmax(axis=1)] = np.sign(r[np.arange(3), np.abs(r).argmax(axis=1)])
     if abs(np.linalg.det(nearest)) == 1:
         angle = np.degrees(np.arccos(np.clip((np.trace(nearest.T @ r) - 1) / 2, -1, 1)))
-        if angle < 2.0:
+        if angle < SNAP_DEGREES:
             r = nearest
     return (scale * r).astype(np.float32)
 

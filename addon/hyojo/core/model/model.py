@@ -14,6 +14,7 @@ from ..progress import scaled
 METHODS = ("rbf", "linear", "lda")
 EASINGS = ("sigmoid", "linear")
 DEFAULT_VARIANCE = 0.98  # explained variance that picks the number of PCA components
+READING_SHARE = 0.3      # of build_model_from_folder's progress bar: reading meshes, before the fit
 
 
 class Model:
@@ -151,6 +152,6 @@ def build_model(db, method="rbf", components=0, variance=DEFAULT_VARIANCE, C=0.0
 
 def build_model_from_folder(root, progress=None, **options):
     from .database import load_database
-    db = load_database(root, progress=scaled(progress, 0.0, 0.3))
-    return build_model(db, progress=scaled(progress, 0.3, 1.0), **options), db
+    db = load_database(root, progress=scaled(progress, 0.0, READING_SHARE))
+    return build_model(db, progress=scaled(progress, READING_SHARE, 1.0), **options), db
 

@@ -15,6 +15,9 @@ from typing import List, Tuple
 from ..errors import HyojoError
 
 MECAB = "mecab"
+# A whole script's kanji are read in one MeCab call, which takes well under a second; a minute
+# means the program hangs (waiting on a dictionary prompt, say), not that the text is long.
+MECAB_TIMEOUT_SECONDS = 60
 INSTALL_MECAB = ("install the Debian packages `mecab` and `mecab-ipadic-utf8` "
                  "(sudo apt-get install mecab mecab-ipadic-utf8), or write the text in kana")
 
@@ -187,12 +190,13 @@ def mecab_readings(sentences, mecab=None):
     command = [mecab or MECAB, "-F", "%m\\t%f[7]\\t%f[8]\\n", "-U", "%m\\t\\t\\n", "-E", "EOS\\n", "-B", ""]
     try:
         result = subprocess.run(command, input="\n".join(sentences) + "\n", capture_output=True,
-                                text=True, encoding="utf-8", timeout=60)
+                                text=True, encoding="utf-8", timeout=MECAB_TIMEOUT_SECONDS)
     except (FileNotFoundError, PermissionError):
         raise HyojoError("reading kanji needs the `%s` program, which was not found: %s"
                          % (command[0], INSTALL_MECAB)) from None
     except subprocess.TimeoutExpired:
-        raise HyojoError("MeCab did not answer within 60 s while reading %r" % sentences[0][:40]) from None
+        raise HyojoError("MeCab did not answer within %d s while reading %r"
+                         % (MECAB_TIMEOUT_SECONDS, sentences[0][:40])) from None
     lines = result.stdout.splitlines()
     # MeCab exits 0 even without a dictionary, so trust only complete output.
     if result.returncode != 0 or lines.count("EOS") != len(sentences):

@@ -38,7 +38,11 @@ ROUNDED_U = 0.6
 NASAL_SHARE = 0.35
 SOKUON_SHARE = 0.7
 LONG_HOLD = 0.7          # ー holds the vowel until this share of the mora
+# ン before m/b/p is already said as [m]: the lips meet early in its beat and stay shut into the onset.
+HATSUON_CLOSURE_AT = 0.3
+MID_MORA = 0.5           # other ン and ッ targets, and a pause's, sit in the middle of their beat
 SHORT_PAUSE_SECONDS = 0.15  # pauses shorter than this relax only half way
+SHORT_PAUSE_SHARE = 0.5     # the share of the previous shape a short pause keeps
 LEAD_SECONDS = 0.1          # planned speech starts this long after the utterance's first (neutral) frame
 TAIL_SECONDS = 0.2          # and closes to neutral over this long after its last mora
 PRIORITY = {"vowel": 3, "closure": 2, "rounded": 1, "hold": 1, "rest": 0}
@@ -78,17 +82,17 @@ def mouth_targets(timeline) -> List[Target]:
             out.append(Target(tm.start + LONG_HOLD * length, previous.copy(), "hold", k))
         elif m.kind == "hatsuon":
             if m.bilabial_closure:
-                out.append(Target(tm.start + 0.3 * length, np.zeros(len(CHANNELS)), "closure", k))
+                out.append(Target(tm.start + HATSUON_CLOSURE_AT * length, np.zeros(len(CHANNELS)), "closure", k))
             else:
-                out.append(Target(tm.start + 0.5 * length, NASAL_SHARE * previous, "hold", k))
+                out.append(Target(tm.start + MID_MORA * length, NASAL_SHARE * previous, "hold", k))
         elif m.kind == "sokuon":
             if m.bilabial_closure:
-                out.append(Target(tm.start + 0.5 * length, np.zeros(len(CHANNELS)), "closure", k))
+                out.append(Target(tm.start + MID_MORA * length, np.zeros(len(CHANNELS)), "closure", k))
             else:
-                out.append(Target(tm.start + 0.5 * length, SOKUON_SHARE * previous, "hold", k))
+                out.append(Target(tm.start + MID_MORA * length, SOKUON_SHARE * previous, "hold", k))
         elif m.is_pause:
-            share = 0.0 if length >= SHORT_PAUSE_SECONDS else 0.5
-            out.append(Target(tm.start + 0.5 * length, share * previous, "rest", k))
+            share = 0.0 if length >= SHORT_PAUSE_SECONDS else SHORT_PAUSE_SHARE
+            out.append(Target(tm.start + MID_MORA * length, share * previous, "rest", k))
             previous = share * previous
         else:
             raise HyojoError("mora %d (%s) has an unknown kind %r" % (k, m.text, m.kind))

@@ -39,6 +39,10 @@ LAB_CONSONANTS = {"k", "g", "s", "sh", "z", "j", "t", "ch", "ts", "d", "n", "h",
                   "w", "v", "ky", "gy", "ny", "hy", "by", "py", "my", "ry", "dy", "ty", "fy", "vy", "kw", "gw",
                   "zy", "sy"}
 LAB_ONSET_ALIASES = {"zy": "j", "sy": "sh"}  # older Julius phone sets spell ジャ zya and シャ sya
+# HTS labels count 100 ns, so even a one-phoneme utterance ends past 10,000 (1 ms) there, while
+# integer seconds that large would be hours of speech.
+HTS_MIN_END = 10000
+SECONDS_PER_HTS_UNIT = 1e-7
 
 
 def to_frame(seconds, fps):
@@ -247,11 +251,10 @@ def _lab_units(rows, units, name):
     if units not in ("auto", "seconds", "100ns"):
         raise HyojoError("label units must be auto, seconds or 100ns, got %r" % units)
     if units != "auto":
-        return 1e-7 if units == "100ns" else 1.0
+        return SECONDS_PER_HTS_UNIT if units == "100ns" else 1.0
     tokens = [tok for _, a, b, _ in rows for tok in (a, b)]
     if all(re.fullmatch(r"[+-]?\d+", tok) for tok in tokens):
-        # HTS labels count 100 ns; even a one-phoneme utterance there ends past 10,000 (1 ms)
-        return 1e-7 if max(int(tok) for tok in tokens) > 10000 else 1.0
+        return SECONDS_PER_HTS_UNIT if max(int(tok) for tok in tokens) > HTS_MIN_END else 1.0
     return 1.0
 
 
