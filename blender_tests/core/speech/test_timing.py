@@ -1,50 +1,18 @@
-"""hyojo.core.speech.timing: planned mora timing, VOICEVOX audio_query and .lab imports, and the CLI."""
-import argparse
+"""hyojo.core.speech.timing: planned mora timing, VOICEVOX audio_query and .lab imports, source spans."""
 import copy
 import json
 
 import pytest
 
-from hyojo import cli_morae
 from hyojo.core.errors import HyojoError
 from hyojo.core.speech.morae import text_to_morae, vowels
 from hyojo.core.speech.timing import (CONSONANT_SHARE, MORAE_PER_SECOND_DEFAULT, PAUSE_MORAE, VOICEVOX_FRAME_RATE,
-                               attach_spans, plan_timing, read_lab, read_voicevox_query, timing_from_lab,
-                               timing_from_voicevox, to_frame)
+                                          attach_spans, plan_timing, read_lab, read_voicevox_query, timing_from_lab,
+                                          timing_from_voicevox, to_frame)
+
+from .timing_samples import LAB_SECONDS, QUERY, mora
 
 
-def mora(text, consonant, vowel, vowel_length, consonant_length=None, pitch=5.5):
-    return {"text": text, "consonant": consonant, "consonant_length": consonant_length,
-            "vowel": vowel, "vowel_length": vowel_length, "pitch": pitch}
-
-
-# アメ、キッテ？ as VOICEVOX would answer /audio_query (lengths picked to be easy to add up)
-QUERY = {
-    "accent_phrases": [
-        {"moras": [mora("ア", None, "a", 0.1), mora("メ", "m", "e", 0.1, 0.05)], "accent": 1,
-         "pause_mora": mora("、", None, "pau", 0.2, pitch=0.0), "is_interrogative": False},
-        {"moras": [mora("キ", "k", "I", 0.04, 0.06, pitch=0.0), mora("ッ", None, "cl", 0.08, pitch=0.0),
-                   mora("テ", "t", "e", 0.1, 0.04)], "accent": 1, "pause_mora": None, "is_interrogative": True},
-    ],
-    "speedScale": 2.0, "pitchScale": 0.0, "intonationScale": 1.0, "volumeScale": 1.0,
-    "prePhonemeLength": 0.1, "postPhonemeLength": 0.2, "pauseLength": None, "pauseLengthScale": 1.0,
-    "outputSamplingRate": 24000, "outputStereo": False, "kana": "ア'メ、キッテ？",
-}
-
-LAB_SECONDS = """\
-0.0000000 0.1000000 silB
-0.1000000 0.1500000 a
-0.1500000 0.2000000 m
-0.2000000 0.3000000 e
-0.3000000 0.3500000 sp
-0.3500000 0.4000000 ky
-0.4000000 0.5000000 o:
-0.5000000 0.5500000 q
-0.5500000 0.6000000 p
-0.6000000 0.7000000 a
-0.7000000 0.7500000 N
-0.7500000 0.9000000 silE
-"""
 LAB_EXPECTED = [("ア", "vowel", "a", 0.10, 0.10, 0.15), ("メ", "cv", "e", 0.15, 0.20, 0.30),
                 ("、", "pause", None, 0.30, 0.30, 0.35), ("キョ", "cv", "o", 0.35, 0.40, 0.45),
                 ("ー", "long", "o", 0.45, 0.45, 0.50), ("ッ", "sokuon", None, 0.50, 0.50, 0.55),
@@ -207,60 +175,13 @@ def test_lab_errors_name_the_line(text, message):
         timing_from_lab(text, name="x.lab")
 
 
-# ---- spans and the CLI --------------------------------------------------------------------------
+# ---- spans ------------------------------------------------------------------------------------
 
 def test_attach_spans():
     timeline = timing_from_lab(LAB_SECONDS)
     assert attach_spans(timeline, text_to_morae("あめ、きょーっぱん"))
     assert timeline.morae[3].mora.source_span == (3, 5)
     assert not attach_spans(timeline, text_to_morae("あめ"))
-
-
-def parse(*argv):
-    p = argparse.ArgumentParser()
-    cli_morae.add_parser(p.add_subparsers(dest="command"))
-    return p.parse_args(["morae", *argv])
-
-
-def test_cli_plan(capsys):
-    args = parse("umigame、ブラジル", "--rate", "8", "--fps", "30")
-    args.run(args)
-    out = json.loads(capsys.readouterr().out)
-    assert out["source"] == "plan" and out["rate"] == 8 and out["fps"] == 30
-    assert out["vowels"] == "u i a e u a i u"
-    first = out["morae"][1]
-    assert first["text"] == "ミ" and first["bilabial_closure"] is True and first["source_span"] == [1, 3]
-    assert out["morae"][-1]["end_frame"] == out["duration_frames"] == round(9.5 / 8 * 30)
-
-
-def test_cli_imports(tmp_path, capsys):
-    q = tmp_path / "q.json"
-    q.write_text(json.dumps(QUERY, ensure_ascii=False), encoding="utf-8")
-    args = parse("アメ、キッテ？", "--voicevox", str(q))
-    args.run(args)
-    captured = capsys.readouterr()
-    out = json.loads(captured.out)
-    assert out["source"] == "voicevox" and out["rate"] is None
-    assert captured.err == ""  # the text pairs with the query mora for mora
-    assert [m["source_span"] for m in out["morae"]] == [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [5, 6]]
-    assert out["morae"][-1]["added"] is True
-    args = parse("アメ", "--voicevox", str(q))
-    args.run(args)
-    captured = capsys.readouterr()
-    assert "TEXT reads as 2 morae but" in captured.err and "has 5" in captured.err
-    assert json.loads(captured.out)["text_vowels"] == "a e"
-    lab = tmp_path / "l.lab"
-    lab.write_text(LAB_SECONDS, encoding="utf-8")
-    args = parse("--lab", str(lab))
-    args.run(args)
-    assert json.loads(capsys.readouterr().out)["vowels"] == "a e o o a"
-
-
-@pytest.mark.parametrize("argv, message", [((), "give TEXT"), (("ア", "--lab", "x.lab", "--rate", "5"), "--rate")])
-def test_cli_errors(argv, message):
-    args = parse(*argv)
-    with pytest.raises(HyojoError, match=message):
-        args.run(args)
 
 
 def test_voicevox_vowels_can_differ_from_spelling():
