@@ -12,10 +12,10 @@ bl_info = {
 
 
 def register():
-    from . import registration
-    registration.register()
+    from . import blender_classes
+    blender_classes.register()
 
 
 def unregister():
-    from . import registration
-    registration.unregister()
+    from . import blender_classes
+    blender_classes.unregister()

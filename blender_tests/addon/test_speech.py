@@ -169,7 +169,8 @@ def test_baked_speech_matches_the_generated_sequence(face):
     from hyojo.blender import shape_keys
     model = api.load_model(bpy.context.scene.hyojo.model_path)
     assert model.method == "rbf"
-    result = api.animate_text(face, "あ", start_frame=3000, bake=True)
+    result = api.animate_text(face, "あ", start_frame=3000, bake=True, model=model,
+                             strengths={"a": face.hyojo.strength_a})
     first_vowel = next(f for f, kind in result["targets"] if kind == "vowel") - 3000
     basis = shape_keys.basis_positions(face)
     expected = model.sequence(basis, "a", face.hyojo.strength_a, frames=first_vowel)

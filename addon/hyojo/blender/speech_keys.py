@@ -5,20 +5,43 @@ import numpy as np
 
 UTTERANCE_TAG = "hyojo_utterance"
 TRACK_NAME = "Hyojo speech"
+# A keyed weight this close to 1 is a target, not a transition (keys are float32).
+FULL_WEIGHT = 0.999
 
 
-def _hyojo_strips(key):
-    ad = key.animation_data
+def utterance_strips(key):
+    """(track, strip) of every NLA strip Hyojo keyed on the Key datablock `key` (None: no keys)."""
+    ad = key.animation_data if key is not None else None
     if ad is None:
         return []
     return [(track, strip) for track in ad.nla_tracks for strip in track.strips
             if strip.action is not None and UTTERANCE_TAG in strip.action]
 
 
+def utterance_range(key):
+    """(first, last) frame of Hyojo's speech on `key`, or None when there is none."""
+    strips = [strip for _track, strip in utterance_strips(key)]
+    if not strips:
+        return None
+    return int(min(st.frame_start for st in strips)), int(max(st.frame_end for st in strips))
+
+
+def peak_frames(key):
+    """Scene frames where one of an utterance's channels is keyed at full weight: the mouth targets
+    worth a picture each (a contact sheet's tiles)."""
+    frames = []
+    for _track, strip in utterance_strips(key):
+        fcurves = list(strip.action.fcurves)
+        for k in range(len(fcurves[0].keyframe_points)):
+            if max(fc.keyframe_points[k].co[1] for fc in fcurves) > FULL_WEIGHT:
+                frames.append(int(strip.frame_start + fcurves[0].keyframe_points[k].co[0]))
+    return sorted(set(frames))
+
+
 def remove_utterances(key, first_frame, last_frame):
     """Remove Hyojo's utterance strips (and their actions) that overlap [first_frame, last_frame]."""
     removed = 0
-    for track, strip in _hyojo_strips(key):
+    for track, strip in utterance_strips(key):
         if strip.frame_start <= last_frame and strip.frame_end >= first_frame:
             action = strip.action
             track.strips.remove(strip)

@@ -19,6 +19,15 @@ def report_failure(operator, error):
     return {"CANCELLED"}
 
 
+class FaceOperator(bpy.types.Operator):
+    """Base of the operators that work on the active mesh (the face)."""
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+
 class SidebarPanel:
     """Where every Hyojo panel lives: the 3D view's sidebar, tab Hyojo."""
     bl_space_type = "VIEW_3D"

@@ -4,8 +4,9 @@ import numpy as np
 
 from ... import api
 from ...blender import shape_keys
+from ...blender.landmarks import add_landmark_empty, landmark_name, landmarks_from_empties
 from ...core.fit.face_fit import FRAME_LANDMARKS, similarity_fit
-from ..common import Progress, report_failure
+from ..common import FaceOperator, Progress, report_failure
 from .property_group import strengths
 
 # The landmarks offered for placement on a character mesh: the paper's four frame points plus
@@ -13,20 +14,23 @@ from .property_group import strengths
 PLACED_LANDMARKS = FRAME_LANDMARKS + ("lm36", "lm39", "lm42", "lm45", "lm30", "lm48", "lm54", "lm51", "lm57", "lm08")
 
 
-def _mesh_poll(context):
-    obj = context.active_object
-    return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
+# A new landmark empty's size, as a share of the mesh's bounding-box diagonal.
+LANDMARK_SIZE = 0.01
 
 
-class HYOJO_OT_add_expression_keys(bpy.types.Operator):
+class _ObjectModeFaceOperator(FaceOperator):
+    """Shape keys and landmarks are edited on the object, so these wait for Object Mode."""
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and context.mode == "OBJECT"
+
+
+class HYOJO_OT_add_expression_keys(_ObjectModeFaceOperator):
     """Generate one shape key per expression on the active mesh (its Basis is the neutral face)"""
     bl_idname = "hyojo.add_expression_keys"
     bl_label = "Generate Expression Keys"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh_poll(context)
 
     def execute(self, context):
         obj = context.active_object
@@ -43,15 +47,11 @@ class HYOJO_OT_add_expression_keys(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class HYOJO_OT_remove_expression_keys(bpy.types.Operator):
+class HYOJO_OT_remove_expression_keys(_ObjectModeFaceOperator):
     """Remove the shape keys Hyojo made (the object's other keys stay)"""
     bl_idname = "hyojo.remove_expression_keys"
     bl_label = "Remove Hyojo Keys"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh_poll(context)
 
     def execute(self, context):
         count = shape_keys.remove_keys(context.active_object)
@@ -59,15 +59,11 @@ class HYOJO_OT_remove_expression_keys(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class HYOJO_OT_add_landmarks(bpy.types.Operator):
+class HYOJO_OT_add_landmarks(_ObjectModeFaceOperator):
     """Add landmark empties to the active mesh, roughly placed, for the artist to move onto the face"""
     bl_idname = "hyojo.add_landmarks"
     bl_label = "Add Landmarks"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return _mesh_poll(context)
 
     def execute(self, context):
         obj = context.active_object
@@ -85,17 +81,12 @@ class HYOJO_OT_add_landmarks(bpy.types.Operator):
         lo, hi = source.min(axis=0), source.max(axis=0)
         tlo, thi = target.min(axis=0), target.max(axis=0)
         s, r, t = similarity_fit(np.array([lo, hi, [lo[0], hi[1], lo[2]]]), np.array([tlo, thi, [tlo[0], thi[1], tlo[2]]]))
-        existing = set(api.landmarks_from_empties(obj))
+        existing = set(landmarks_from_empties(obj))
+        collection = obj.users_collection[0] if obj.users_collection else context.scene.collection
+        size = LANDMARK_SIZE * float(np.linalg.norm(thi - tlo))
         for name in names:
-            if name in existing:
-                continue
-            empty = bpy.data.objects.new("hyojo_lm:" + name, None)
-            empty["hyojo_landmark"] = name
-            empty.empty_display_type = "SPHERE"
-            empty.empty_display_size = 0.01 * float(np.linalg.norm(thi - tlo))
-            empty.parent = obj
-            empty.location = s * r @ np.array(template[name]) + t
-            (obj.users_collection[0] if obj.users_collection else context.scene.collection).objects.link(empty)
+            if name not in existing:
+                add_landmark_empty(obj, name, s * r @ np.array(template[name]) + t, size, [collection])
         return {"FINISHED"}
 
 
@@ -119,7 +110,7 @@ class HYOJO_OT_snap_landmark(bpy.types.Operator):
         if len(index) != 1:
             self.report({"ERROR"}, "Select exactly one vertex (%d are selected)" % len(index))
             return {"CANCELLED"}
-        empty = next((c for c in obj.children if api.landmark_name(c) == self.landmark), None)
+        empty = next((c for c in obj.children if landmark_name(c) == self.landmark), None)
         if empty is None:
             self.report({"ERROR"}, "No landmark %r on %s; add landmarks first" % (self.landmark, obj.name))
             return {"CANCELLED"}

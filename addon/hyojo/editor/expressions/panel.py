@@ -3,8 +3,8 @@ import bpy
 
 from ..common import SidebarPanel
 
-from ... import api
 from ...blender import shape_keys
+from ...blender.landmarks import landmarks_from_empties
 from ...core.expressions import LEARNT_EXPRESSIONS
 
 
@@ -28,7 +28,7 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
                 col.prop(obj.hyojo, "strength_" + e)
             layout.operator("hyojo.remove_expression_keys", icon="X")
         box = layout.box()
-        landmarks = api.landmarks_from_empties(obj)
+        landmarks = landmarks_from_empties(obj)
         box.label(text="Landmarks: %d placed" % len(landmarks))
         box.operator("hyojo.add_landmarks", icon="EMPTY_AXIS")
         if landmarks:
@@ -43,7 +43,7 @@ class HYOJO_OT_snap_landmark_menu(bpy.types.Operator):
 
     def _items(self, context):
         obj = context.active_object
-        return [(n, n, "") for n in sorted(api.landmarks_from_empties(obj))] if obj else []
+        return [(n, n, "") for n in sorted(landmarks_from_empties(obj))] if obj else []
 
     landmark: bpy.props.EnumProperty(name="Landmark", items=_items)
 

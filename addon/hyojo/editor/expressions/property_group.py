@@ -1,12 +1,13 @@
 """Per-object expression settings: naming preset and one live strength slider per expression."""
 import bpy
 
+from ... import api
 from ...core.expressions import LEARNT_EXPRESSIONS
 
 
 def _update_strength(expression):
+    """The slider's update: rewrite this expression's key with the scene's model at the new strength."""
     def update(self, context):
-        from ... import api
         obj = self.id_data
         try:
             model = api.load_model(context.scene.hyojo.model_path)

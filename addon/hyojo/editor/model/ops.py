@@ -1,35 +1,15 @@
-"""Model operators: build from the database, load, save a copy, scan the database folder."""
+"""Model operators: build from the database, load, save a copy; the model reloads when a .blend opens."""
 import os
 
 import bpy
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ... import api
-from ...core.model.database import scan_database_folder
 from ...core.errors import HyojoError
 from ...core.expressions import ALL_EXPRESSIONS
 from ..common import Progress, report_failure
+from ..database.property_group import FAILED, REGISTERED
 from .property_group import fill_summary, settings
-
-
-class HYOJO_OT_scan_database(bpy.types.Operator):
-    """List the subjects and expressions of the database folder"""
-    bl_idname = "hyojo.scan_database"
-    bl_label = "Scan Database"
-
-    def execute(self, context):
-        s = settings(context)
-        try:
-            subjects, files = scan_database_folder(api.bpy_path(s.database_dir))
-        except Exception as error:  # noqa: BLE001 - reported to the user
-            return report_failure(self, error)
-        s.database_rows.clear()
-        for subject in subjects:
-            row = s.database_rows.add()
-            row.name = subject
-            row.present = "".join("1" if (subject, e) in files else "0" for e in ALL_EXPRESSIONS)
-        self.report({"INFO"}, "%d subjects, %d meshes" % (len(subjects), len(files)))
-        return {"FINISHED"}
 
 
 class HYOJO_OT_build_model(bpy.types.Operator):
@@ -53,7 +33,7 @@ class HYOJO_OT_build_model(bpy.types.Operator):
             row = rows.get(subject)
             if row is not None:
                 k = ALL_EXPRESSIONS.index(expression)
-                row.present = row.present[:k] + ("F" if error else "R") + row.present[k + 1:]
+                row.present = row.present[:k] + (FAILED if error else REGISTERED) + row.present[k + 1:]
 
         try:
             model = api.build_model(s.database_dir, progress=progress, template=s.template_mesh or None,

@@ -1,40 +1,11 @@
-"""Scene settings for the database and the model (stored in the .blend)."""
+"""Scene settings for the database and the model (stored in the .blend as scene.hyojo)."""
 import bpy
 
 from ...core.model.model import DEFAULT_VARIANCE
+from ..database.property_group import DatabaseSettings
 
 
-class HyojoDatabaseRow(bpy.types.PropertyGroup):
-    # name: the subject id; present: one character per expression: 0 missing, 1 present,
-    # R registered onto the template, F registration failed (see panel.py)
-    present: bpy.props.StringProperty()
-
-
-class HyojoSceneSettings(bpy.types.PropertyGroup):
-    database_dir: bpy.props.StringProperty(name="Database", subtype="DIR_PATH",
-                                           description="Folder with manifest.json or SUBJECT_EXPRESSION.obj|ply files")
-    database_rows: bpy.props.CollectionProperty(type=HyojoDatabaseRow)
-    template_mesh: bpy.props.StringProperty(name="Template", subtype="FILE_PATH",
-                                            description="Raw scans are registered onto this mesh (empty: the scan "
-                                                        "database's own template, if its manifest names one)")
-    template_landmarks: bpy.props.StringProperty(name="Template Landmarks", subtype="FILE_PATH")
-    shape_prior: bpy.props.StringProperty(name="Shape Prior", subtype="FILE_PATH",
-                                          description="Optional .npz of identity modes in the template's topology "
-                                                      "(e.g. ICT-FaceKit's), fitted to each neutral scan first: less "
-                                                      "sliding on the neck, cheeks and forehead")
-    shape_prior_modes: bpy.props.IntProperty(name="Prior Modes", default=0, min=0,
-                                             description="Use the prior's first N modes; 0 uses all")
-    shape_prior_weight: bpy.props.FloatProperty(name="Prior Weight", default=1.0, min=0.001, soft_max=10.0,
-                                                description="How tightly the prior's weights are held to their "
-                                                            "spread; lower (e.g. 0.1) lets a model that spans "
-                                                            "your subjects follow the scan more closely")
-    blendshapes: bpy.props.StringProperty(name="Blendshapes", subtype="FILE_PATH",
-                                          description="Optional .npz of the template's expression blendshapes "
-                                                      "(e.g. ICT-FaceKit's 53), fitted on each subject's neutral "
-                                                      "before its expressions are tracked: truer lip, jaw and "
-                                                      "cheek motion")
-    skip_failed: bpy.props.BoolProperty(name="Skip Failed Scans", default=False,
-                                        description="Build from the scans that registered instead of stopping")
+class HyojoSceneSettings(DatabaseSettings, bpy.types.PropertyGroup):
     model_path: bpy.props.StringProperty(name="Model File", subtype="FILE_PATH", default="//face.hyojo",
                                          description="The .hyojo model; it is reloaded when the .blend opens")
     method: bpy.props.EnumProperty(name="Method", default="rbf", items=[

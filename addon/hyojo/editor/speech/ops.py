@@ -1,44 +1,39 @@
 """The Animate operator: text, VOICEVOX, label or script timing onto the active face's keys."""
-import bpy
-
 from ... import api
-from ..common import report_failure
+from ..common import FaceOperator, report_failure
 
 
-class HYOJO_OT_animate_speech(bpy.types.Operator):
+class HYOJO_OT_animate_speech(FaceOperator):
     """Key the active face's expression keys to say the text (or follow the timing file)"""
     bl_idname = "hyojo.animate_speech"
     bl_label = "Animate"
     bl_options = {"REGISTER", "UNDO"}
 
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == "MESH"
-
     def execute(self, context):
         s = context.scene.hyojo_speech
         obj = context.active_object
-        options = dict(easing="sigmoid", a=s.easing_a)
+        options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming)
         sound = s.audio_file or None
         try:
+            if s.source == "SCRIPT":
+                return self._report_script(api.animate_script(obj, s.timing_file, s.start_frame, **options))
             if s.source == "TEXT":
                 result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound, **options)
             elif s.source == "VOICEVOX":
                 result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
                                               **options)
-            elif s.source == "LAB":
+            else:
                 result = api.animate_lab(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
                                          **options)
-            else:
-                results = api.animate_script(obj, s.timing_file, s.start_frame, **options)
-                failed = [r for r in results if "error" in r]
-                for r in failed:
-                    self.report({"WARNING"}, "line %d: %s" % (r["line"], r["error"]))
-                self.report({"INFO"}, "%d utterances keyed, %d failed" % (len(results) - len(failed), len(failed)))
-                return {"FINISHED"}
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         self.report({"INFO"}, "Keyed %d morae, frames %d-%d" % (result["morae"], result["start_frame"],
                                                                  result["end_frame"]))
+        return {"FINISHED"}
+
+    def _report_script(self, results):
+        failed = [r for r in results if "error" in r]
+        for r in failed:
+            self.report({"WARNING"}, "line %d: %s" % (r["line"], r["error"]))
+        self.report({"INFO"}, "%d utterances keyed, %d failed" % (len(results) - len(failed), len(failed)))
         return {"FINISHED"}

@@ -10,16 +10,19 @@ _handlers = []
 
 
 def _classes():
+    """Every class in registration order: property groups before what points at them, and panels in
+    the order the sidebar shows them (Database, Model, Expressions, Animate, Render)."""
     from .editor.common import HYOJO_OT_show_error_details
+    from .editor.database.ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_scan_database
+    from .editor.database.panel import HYOJO_PT_database
+    from .editor.database.property_group import HyojoDatabaseRow
     from .editor.expressions.ops import (HYOJO_OT_add_expression_keys, HYOJO_OT_add_landmarks,
                                          HYOJO_OT_remove_expression_keys, HYOJO_OT_snap_landmark)
     from .editor.expressions.panel import HYOJO_OT_snap_landmark_menu, HYOJO_PT_expressions
     from .editor.expressions.property_group import HyojoObjectSettings
-    from .editor.model.ops import (HYOJO_OT_build_model, HYOJO_OT_load_model, HYOJO_OT_save_model_as,
-                                   HYOJO_OT_scan_database)
-    from .editor.model.import_ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks
-    from .editor.model.panel import HYOJO_PT_database, HYOJO_PT_model
-    from .editor.model.property_group import HyojoDatabaseRow, HyojoSceneSettings
+    from .editor.model.ops import HYOJO_OT_build_model, HYOJO_OT_load_model, HYOJO_OT_save_model_as
+    from .editor.model.panel import HYOJO_PT_model
+    from .editor.model.property_group import HyojoSceneSettings
     from .editor.render.ops import HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet, HYOJO_OT_setup_render
     from .editor.render.panel import HYOJO_PT_render
     from .editor.render.property_group import HyojoRenderSettings
@@ -28,12 +31,29 @@ def _classes():
     from .editor.speech.property_group import HyojoSpeechSettings
     return [HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
             HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
-            HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
+            HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks,
+            HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
             HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmark_menu,
             HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions,
             HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate,
             HyojoRenderSettings, HYOJO_OT_setup_render, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
             HYOJO_PT_render]
+
+
+# (type, attribute) of every setting the add-on adds to Blender's types; _setting_properties()
+# gives their properties in this order.
+SETTINGS = (("Scene", "hyojo"), ("Object", "hyojo"), ("Scene", "hyojo_speech"), ("Scene", "hyojo_render"),
+            ("WindowManager", "hyojo_last_error"))
+
+
+def _setting_properties():
+    from .editor.expressions.property_group import HyojoObjectSettings
+    from .editor.model.property_group import HyojoSceneSettings
+    from .editor.render.property_group import HyojoRenderSettings
+    from .editor.speech.property_group import HyojoSpeechSettings
+    return [bpy.props.PointerProperty(type=HyojoSceneSettings), bpy.props.PointerProperty(type=HyojoObjectSettings),
+            bpy.props.PointerProperty(type=HyojoSpeechSettings), bpy.props.PointerProperty(type=HyojoRenderSettings),
+            bpy.props.StringProperty()]
 
 
 def register():
@@ -50,16 +70,9 @@ def register():
     for cls in _classes():
         bpy.utils.register_class(cls)
         _registered.append(cls)
-    from .editor.expressions.property_group import HyojoObjectSettings
+    for (owner, name), prop in zip(SETTINGS, _setting_properties()):
+        setattr(getattr(bpy.types, owner), name, prop)
     from .editor.model.ops import reload_model_on_open
-    from .editor.model.property_group import HyojoSceneSettings
-    bpy.types.Scene.hyojo = bpy.props.PointerProperty(type=HyojoSceneSettings)
-    bpy.types.Object.hyojo = bpy.props.PointerProperty(type=HyojoObjectSettings)
-    from .editor.speech.property_group import HyojoSpeechSettings
-    bpy.types.Scene.hyojo_speech = bpy.props.PointerProperty(type=HyojoSpeechSettings)
-    from .editor.render.property_group import HyojoRenderSettings
-    bpy.types.Scene.hyojo_render = bpy.props.PointerProperty(type=HyojoRenderSettings)
-    bpy.types.WindowManager.hyojo_last_error = bpy.props.StringProperty()
     bpy.app.handlers.load_post.append(reload_model_on_open)
     _handlers.append(reload_model_on_open)
 
@@ -69,10 +82,9 @@ def unregister():
         if handler in bpy.app.handlers.load_post:
             bpy.app.handlers.load_post.remove(handler)
     _handlers.clear()
-    for owner, name in ((bpy.types.Scene, "hyojo"), (bpy.types.Scene, "hyojo_speech"), (bpy.types.Scene, "hyojo_render"), (bpy.types.Object, "hyojo"),
-                        (bpy.types.WindowManager, "hyojo_last_error")):
-        if hasattr(owner, name):
-            delattr(owner, name)
+    for owner, name in SETTINGS:
+        if hasattr(getattr(bpy.types, owner), name):
+            delattr(getattr(bpy.types, owner), name)
     for cls in reversed(_registered):
         bpy.utils.unregister_class(cls)
     _registered.clear()

@@ -1,0 +1,72 @@
+"""Models inside Blender: load (cached by path and modification time) and build from a database
+folder, registering raw scans onto their template first when the database needs it."""
+import json
+import os
+
+from ..blender.paths import bpy_path
+from ..core.errors import HyojoError
+from ..core.model.model import Model, build_model_from_folder
+
+# Loaded models are a cache of files, keyed by absolute path; the .blend stores only the path.
+_models = {}
+# Registering the scans is most of a raw-scan build; the model fit gets the last tenth of the bar.
+REGISTRATION_SHARE = 0.9
+
+
+def load_model(path):
+    """Load a .hyojo model (cached by path and modification time)."""
+    path = os.path.abspath(bpy_path(path))
+    stamp = os.path.getmtime(path) if os.path.exists(path) else None
+    cached = _models.get(path)
+    if cached is None or cached[0] != stamp:
+        _models[path] = (stamp, Model.load(path))
+    return _models[path][1]
+
+
+def build_model(db_dir, progress=None, template=None, template_landmarks=None, skip_failed=False,
+                on_scan=None, shape_prior=None, shape_prior_modes=None, blendshapes=None, shape_prior_weight=None,
+                jobs=None, **options):
+    """Build a model from a database folder (see hyojo.core.model.model.build_model for the options).
+    A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
+    the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`,
+    held to their spread with `shape_prior_weight`) if given, and with the template's expression
+    `blendshapes` (an .npz) fitted before each tracked scan, `jobs` subjects at a time (default one
+    per core); `on_scan(subject, expression, error_or_None)` hears about every scan."""
+    from ..core.model.model import build_model as build_from_database
+    from ..core.progress import scaled
+    root = bpy_path(db_dir)
+    template, template_landmarks = _scan_template(root, template, template_landmarks)
+    if template is None:
+        if shape_prior or blendshapes:
+            raise HyojoError("%s: a %s is for registering raw scans; this database needs no registration"
+                             % (root, "shape prior" if shape_prior else "blendshape file"))
+        model, _db = build_model_from_folder(root, progress=progress, **options)
+        return model
+    from ..core.scan.registration import register_database
+    db, reports, failures = register_database(root, template, template_landmarks,
+                                              progress=scaled(progress, 0.0, REGISTRATION_SHARE),
+                                              skip_failed=skip_failed,
+                                              shape_prior=bpy_path(shape_prior) if shape_prior else None,
+                                              shape_prior_modes=shape_prior_modes,
+                                              shape_prior_weight=shape_prior_weight,
+                                              blendshapes=bpy_path(blendshapes) if blendshapes else None,
+                                              jobs=jobs)
+    if on_scan:
+        for key in reports:
+            on_scan(key[0], key[1], None)
+        for key, error in failures.items():
+            on_scan(key[0], key[1], error)
+    return build_from_database(db, progress=scaled(progress, REGISTRATION_SHARE, 1.0), **options)
+
+
+def _scan_template(root, template, template_landmarks):
+    """The template to register raw scans with: given, or named by a scan database's manifest."""
+    if template:
+        return bpy_path(template), bpy_path(template_landmarks) if template_landmarks else None
+    manifest = os.path.join(root, "manifest.json")
+    if os.path.exists(manifest):
+        with open(manifest, encoding="utf-8") as f:
+            data = json.load(f)
+        if data.get("kind") == "scan" and data.get("template"):
+            return (os.path.join(root, data["template"]["mesh"]), os.path.join(root, data["template"]["landmarks"]))
+    return None, None

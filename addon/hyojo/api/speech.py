@@ -1,0 +1,173 @@
+"""Speech inside Blender: text, VOICEVOX, .lab and script timing keyed on a face's expression keys
+as one NLA strip per utterance (or baked to one exact shape per frame)."""
+import os
+
+import numpy as np
+
+from ..blender import shape_keys
+from ..blender.paths import bpy_path
+from ..core.errors import HyojoError
+from ..core.naming import PRESETS, key_names
+from .face import binding_of
+
+# A held script expression ([expression NAME SECONDS]) eases in and out over this long each way,
+# so the next line starts after hold + 2 ramps (+ the script's gap).
+EXPRESSION_RAMP_SECONDS = 0.35
+
+
+def _speech_names(obj, naming):
+    """The key names of the mouth channels under `naming`; None: the preset the keys were made with."""
+    from ..core.speech.mouth_plan import CHANNELS
+    ours = set(shape_keys.hyojo_key_names(obj))
+    preset = naming or next((p for p, names in PRESETS.items() if all(names[c] in ours for c in CHANNELS)),
+                            "hyojo")
+    names = key_names(preset)
+    missing = [names[c] for c in CHANNELS if names[c] not in ours]
+    if missing:
+        raise HyojoError("%s has no Hyojo expression keys %s; generate the expression keys first (naming %r)"
+                         % (obj.name, ", ".join(missing), preset))
+    return [names[c] for c in CHANNELS]
+
+
+def _scene_fps():
+    import bpy
+    render = bpy.context.scene.render
+    return render.fps / render.fps_base
+
+
+def _result(label, start_frame, track, morae, action, mora_frames):
+    return {"label": label, "start_frame": int(start_frame), "end_frame": int(start_frame + track.frames[-1]),
+            "morae": morae, "action": action.name,
+            "targets": [(int(start_frame + t.frame), t.kind) for t in track.targets],
+            "mora_frames": mora_frames}
+
+
+def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmoid", a=None, smile=0.0,
+                     naming=None, sound=None, bake=False, model=None, strengths=None):
+    """Keys a Timeline (hyojo.core.speech.timing) on obj's expression keys from `start_frame`. With
+    bake=True, writes one exact shape per frame of `model` at `strengths` instead (see bake_shapes)."""
+    import bpy
+    from ..blender import speech_keys
+    from ..core.speech.mouth_plan import mouth_track
+    names = _speech_names(obj, naming)
+    track = mouth_track(timeline, easing=easing or "sigmoid", a=a, smile=smile or None)
+    if bake:
+        if model is None:
+            raise HyojoError("baked speech needs the model: pass model=hyojo.api.load_model(path)")
+        strip = speech_keys.key_baked(obj, track.frames, bake_shapes(obj, model, track, strengths), start_frame,
+                                      label)
+    else:
+        strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label)
+    if sound:
+        speech_keys.add_sound(bpy.context.scene, sound, start_frame)
+    return _result(label, start_frame, track, len(timeline.morae), strip.action,
+                   _mora_frames(timeline, track, start_frame))
+
+
+def _mora_frames(timeline, track, start_frame):
+    """One (frame, kana) per spoken mora: the frame of its most important mouth target."""
+    from ..core.speech.mouth_plan import PRIORITY
+    best = {}
+    for t in track.targets:
+        if t.mora >= 0 and (t.mora not in best or PRIORITY[t.kind] > PRIORITY[best[t.mora].kind]):
+            best[t.mora] = t
+    return [(int(start_frame + best[k].frame), tm.mora.text) for k, tm in enumerate(timeline.morae)
+            if tm.mora.kind != "pause" and k in best]
+
+
+def bake_shapes(obj, model, track, strengths=None):
+    """Per-frame offsets (n, N, 3) of a mouth track: at each frame the sum over expressions of the
+    displacement at that expression's weight along its own transfer path (curved for RBF), so a
+    ramp from neutral to one expression equals the model's generated sequence exactly.
+    `strengths` (expression -> q, default 1) are the strengths the keys were made with."""
+    from ..core.speech.mouth_plan import CHANNELS
+    fit = binding_of(obj)
+    if fit is None:
+        raise HyojoError("%s has no face binding; generate the expression keys first" % obj.name)
+    q = {e: (strengths or {}).get(e, 1.0) for e in CHANNELS}
+    out = np.zeros((len(track.frames), len(obj.data.vertices), 3), np.float32)
+    for i, w in enumerate(track.weights):
+        d = np.zeros((model.vertex_count, 3), np.float32)
+        for c, expression in enumerate(CHANNELS):
+            if w[c] > 0:
+                d += model.displacement_at(expression, q[expression], w[c])
+        out[i] = fit.carry(d)
+    return out
+
+
+def animate_expression(obj, expression, hold_seconds=1.0, start_frame=1, easing=None, a=None, naming=None):
+    """Show one expression (e.g. smile_open) for `hold_seconds`, eased in and out, as its own strip."""
+    from ..blender import speech_keys
+    from ..core.speech.mouth_plan import expression_track
+    names = _speech_names(obj, naming)
+    track = expression_track(expression, hold_seconds, _scene_fps(), ramp_seconds=EXPRESSION_RAMP_SECONDS,
+                             easing=easing or "sigmoid", a=a)
+    strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, expression)
+    return _result(expression, start_frame, track, 0, strip.action,
+                   [(int(start_frame + track.targets[1].frame), expression)])
+
+
+def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None,
+                 bake=False, model=None, strengths=None):
+    """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`."""
+    from ..core.speech.morae import text_to_morae
+    from ..core.speech.mouth_plan import LEAD_SECONDS
+    from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    timeline = plan_timing(text_to_morae(text), rate=rate or MORAE_PER_SECOND_DEFAULT, fps=_scene_fps(),
+                           start=LEAD_SECONDS)
+    return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake, model, strengths)
+
+
+def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):
+    """Speech timed by a VOICEVOX audio_query JSON (and its WAV as a sound strip)."""
+    from ..core.speech.timing import read_voicevox_query, timing_from_voicevox
+    timeline = timing_from_voicevox(read_voicevox_query(query_path), fps=_scene_fps(), name=query_path)
+    return animate_timeline(obj, timeline, start_frame, os.path.basename(query_path), easing, a, smile, naming, wav)
+
+
+def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None, units="auto"):
+    """Speech timed by a .lab phoneme label file (Julius seconds or HTS 100 ns units)."""
+    from ..core.speech.timing import read_lab
+    timeline = read_lab(lab_path, fps=_scene_fps(), units=units)
+    return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav)
+
+
+def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
+    """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
+    A line that fails is reported with its line number and the rest go on."""
+    from ..core.speech.script import GAP_SECONDS, read_script
+    fps = _scene_fps()
+    results, t = [], 0.0
+    for u in read_script(bpy_path(path)):
+        start = u.start if u.start is not None else t
+        try:
+            if u.expression:
+                result = animate_expression(obj, u.expression, u.hold, start_frame + int(round(start * fps)),
+                                            easing, a, naming)
+                end = start + u.hold + 2 * EXPRESSION_RAMP_SECONDS
+            else:
+                result, end = _script_utterance(obj, u, start, start_frame, fps, easing, a, naming)
+        except HyojoError as error:
+            results.append({"line": u.line, "text": u.text, "error": str(error)})
+            continue
+        result["line"] = u.line
+        results.append(result)
+        t = end + GAP_SECONDS
+    return results
+
+
+def _script_utterance(obj, u, start, start_frame, fps, easing, a, naming):
+    """One spoken script line from `start` seconds; returns (result, end in seconds). An SRT line
+    is spoken faster when needed, so it fits into its subtitle's interval."""
+    from ..core.speech.morae import text_to_morae
+    from ..core.speech.mouth_plan import LEAD_SECONDS, TAIL_SECONDS
+    from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    morae = text_to_morae(u.text)
+    rate = u.rate or MORAE_PER_SECOND_DEFAULT
+    if u.end is not None and any(m.kind != "pause" for m in morae):
+        room = u.end - start - LEAD_SECONDS - TAIL_SECONDS
+        rate = max(rate, len(morae) / room) if room > 0 else rate
+    timeline = plan_timing(morae, rate=rate, fps=fps, start=LEAD_SECONDS)
+    result = animate_timeline(obj, timeline, start_frame + int(round(start * fps)), u.text, easing, a, u.smile,
+                              naming)
+    return result, start + timeline.duration + TAIL_SECONDS
