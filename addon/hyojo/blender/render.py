@@ -10,6 +10,8 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
+from ..core.atomic import replacing
+
 MATERIAL = "Hyojo skin"
 
 
@@ -133,10 +135,9 @@ def render_movie(scene, path, frame_start, frame_end):
     scene.render.ffmpeg.constant_rate_factor = "MEDIUM"
     scene.render.ffmpeg.audio_codec = "AAC" if has_sound(scene) else "NONE"
     scene.render.use_file_extension = False
-    tmp = os.path.join(os.path.dirname(path), ".tmp-" + os.path.basename(path))
-    scene.render.filepath = tmp
-    bpy.ops.render.render(animation=True)
-    os.replace(tmp, path)
+    with replacing(path) as tmp:
+        scene.render.filepath = tmp
+        bpy.ops.render.render(animation=True)
     return path
 
 
@@ -173,11 +174,11 @@ def contact_sheet(scene, frames, path, columns=6, labels=None):
             sheet[r * h:(r + 1) * h, (k % columns) * w:(k % columns + 1) * w] = tile
         out = bpy.data.images.new("Hyojo contact sheet", columns * w, rows * h, alpha=True)
         out.pixels.foreach_set(sheet.ravel())
-        out.filepath_raw = os.path.join(folder, "sheet.png")
         out.file_format = "PNG"
-        out.save()
+        with replacing(path) as tmp:
+            out.filepath_raw = tmp
+            out.save()
         bpy.data.images.remove(out)
-        shutil.move(os.path.join(folder, "sheet.png"), path)
     finally:
         settings.file_format = old_format
         scene.render.use_stamp = False

@@ -4,6 +4,7 @@ blender -b --factory-startup --python animate_job.py -- JOB.json; JOB.json holds
 Exit codes: 0 done, 2 an error (one line on stderr), 3 some script lines failed (the rest done).
 """
 import json
+import math
 import os
 import sys
 import traceback
@@ -16,6 +17,7 @@ import numpy as np  # noqa: E402
 import hyojo  # noqa: E402
 from hyojo import api  # noqa: E402
 from hyojo.blender import mesh_arrays, render  # noqa: E402
+from hyojo.core.atomic import replacing, write_text_atomically  # noqa: E402
 from hyojo.core.model.database import read_landmarks_json  # noqa: E402
 from hyojo.core.errors import HyojoError  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
@@ -32,8 +34,8 @@ def load_face(job):
     obj = bpy.data.objects.new(name, mesh_arrays.new_mesh(name, mesh.vertices, mesh.face_offsets, mesh.face_indices,
                                                          mesh.colors))
     bpy.context.scene.collection.objects.link(obj)
-    # The database frame is Y-up (as OBJ files are); Blender is Z-up.
-    obj.rotation_euler = (1.5707963267948966, 0.0, 0.0)
+    # The database frame is Y-up (as OBJ files are); Blender is Z-up: a quarter turn about x.
+    obj.rotation_euler = (math.pi / 2, 0.0, 0.0)
     bpy.context.view_layer.objects.active = obj
     landmarks = read_landmarks_json(job["landmarks"])[0] if job.get("landmarks") else None
     return obj, landmarks
@@ -49,68 +51,78 @@ def template_landmarks_on(obj, model):
     return {n: (s * r @ np.array(p) + t).tolist() for n, p in model.landmarks.items()}
 
 
+# The clip goes on this many frames past the last utterance, so it ends on the mouth at rest.
+REST_FRAMES = 2
+
+
 def run(job):
+    """The whole job as named stages; returns the exit code (3 when some script lines failed)."""
     bpy.ops.wm.read_homefile(use_empty=True)
     hyojo.register()
     scene = bpy.context.scene
     scene.render.fps = int(job.get("fps", 24))
-    scene.hyojo.model_path = os.path.abspath(job["model"])
+    scene.hyojo.model_path = os.path.abspath(job["model"])  # the saved .blend reloads it when opened
     model = api.load_model(job["model"])
     obj, landmarks = load_face(job)
     say("fitting %s to the model" % os.path.basename(job["face"]))
     use_landmarks = landmarks if len(obj.data.vertices) != model.vertex_count else None
     api.add_expression_shape_keys(obj, model, naming=job.get("naming", "hyojo"), landmarks=use_landmarks)
     start = int(job.get("start_frame", 1))
-    results, failed = [], 0
+    ok, failed = animate(obj, job, start)
+    end = max(r["end_frame"] for r in ok) + REST_FRAMES
+    scene.frame_start, scene.frame_end = start, end
+    api.setup_render(scene, obj, landmarks or template_landmarks_on(obj, model), view=job.get("view", "front"),
+                     engine=job.get("engine", "EEVEE"), resolution=tuple(job.get("resolution", (960, 720))),
+                     fps=scene.render.fps, samples=int(job.get("samples", 16)))
+    write_outputs(scene, job, ok, failed, start, end)
+    return 3 if failed else 0
+
+
+def animate(obj, job, start):
+    """Keys the job's speech source; returns (the results that worked, how many script lines failed)."""
+    options = dict(a=job.get("a"), naming=job.get("naming", "hyojo"))
+    results = []
     if job.get("text"):
-        results.append(api.animate_text(obj, job["text"], start, rate=job.get("rate"), a=job.get("a"),
-                                        smile=job.get("smile", 0.0), sound=job.get("wav")))
+        results.append(api.animate_text(obj, job["text"], start, rate=job.get("rate"), smile=job.get("smile", 0.0),
+                                        sound=job.get("wav"), **options))
     elif job.get("voicevox"):
-        results.append(api.animate_voicevox(obj, job["voicevox"], job.get("wav"), start, a=job.get("a")))
+        results.append(api.animate_voicevox(obj, job["voicevox"], job.get("wav"), start, **options))
     elif job.get("lab"):
-        results.append(api.animate_lab(obj, job["lab"], job.get("wav"), start, a=job.get("a")))
+        results.append(api.animate_lab(obj, job["lab"], job.get("wav"), start, **options))
     elif job.get("script"):
-        results = api.animate_script(obj, job["script"], start, a=job.get("a"))
-        for r in results:
-            if "error" in r:
-                failed += 1
-                say("line %d failed: %s" % (r["line"], r["error"]))
+        results = api.animate_script(obj, job["script"], start, **options)
+    for r in results:
+        if "error" in r:
+            say("line %d failed: %s" % (r["line"], r["error"]))
     ok = [r for r in results if "error" not in r]
     if not ok:
         raise HyojoError("nothing was animated")
-    end = max(r["end_frame"] for r in ok) + 2
-    scene.frame_start, scene.frame_end = start, end
-    binding = api.binding_of(obj)
-    lm_local = landmarks or template_landmarks_on(obj, model)
-    render.setup(scene, obj, binding, lm_local, view=job.get("view", "front"), engine=job.get("engine", "EEVEE"),
-                 resolution=tuple(job.get("resolution", (960, 720))), fps=scene.render.fps,
-                 samples=int(job.get("samples", 16)))
+    return ok, len(results) - len(ok)
+
+
+def write_outputs(scene, job, ok, failed, start, end):
+    """The .blend, contact sheet, movie and JSON summary the job asks for."""
     if job.get("out"):
         out = os.path.abspath(job["out"])
-        tmp = os.path.join(os.path.dirname(out), ".tmp-" + os.path.basename(out))
-        bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True)
-        os.replace(tmp, out)
+        with replacing(out) as tmp:
+            bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True)
         say("wrote %s" % out)
     summary = {"frames": [start, end], "utterances": len(ok), "failed": failed,
                "morae": sum(len(r["mora_frames"]) for r in ok),
                "mora_frames": [f for r in ok for f, _ in r["mora_frames"]]}
     if job.get("contact_sheet"):
-        frames, labels = [], []
-        for r in ok:  # one tile per mora (per held expression)
-            for frame, kana in r["mora_frames"]:
-                frames.append(frame)
-                labels.append("%s: %s" % (r["label"], kana))
-        path, tiles, grid = render.contact_sheet(scene, frames, job["contact_sheet"], labels=labels)
-        summary.update(contact_sheet=path, tiles=tiles, grid=list(grid))
-        say("wrote %s (%d tiles)" % (path, tiles))
+        # One tile per mora (per held expression), labelled with its utterance.
+        tiles = [(frame, "%s: %s" % (r["label"], kana)) for r in ok for frame, kana in r["mora_frames"]]
+        path, count, grid = render.contact_sheet(scene, [f for f, _ in tiles], job["contact_sheet"],
+                                                 labels=[label for _, label in tiles])
+        summary.update(contact_sheet=path, tiles=count, grid=list(grid))
+        say("wrote %s (%d tiles)" % (path, count))
     if job.get("render"):
         say("rendering frames %d-%d" % (start, end))
         summary["render"] = render.render_movie(scene, job["render"], start, end)
         say("wrote %s" % summary["render"])
     if job.get("summary"):
-        with open(job["summary"], "w") as f:
-            json.dump(summary, f, indent=1)
-    return 3 if failed else 0
+        write_text_atomically(job["summary"], json.dumps(summary, indent=1))
 
 
 def main():

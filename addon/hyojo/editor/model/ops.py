@@ -55,12 +55,16 @@ class HYOJO_OT_build_model(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class HYOJO_OT_load_model(bpy.types.Operator, ImportHelper):
+class _ModelFileBrowser:
+    """The load and save operators' file browser shows .hyojo files only."""
+    filename_ext = ".hyojo"
+    filter_glob: bpy.props.StringProperty(default="*.hyojo", options={"HIDDEN"})
+
+
+class HYOJO_OT_load_model(_ModelFileBrowser, bpy.types.Operator, ImportHelper):
     """Load a .hyojo model"""
     bl_idname = "hyojo.load_model"
     bl_label = "Load Model"
-    filename_ext = ".hyojo"
-    filter_glob: bpy.props.StringProperty(default="*.hyojo", options={"HIDDEN"})
 
     def execute(self, context):
         s = settings(context)
@@ -73,12 +77,10 @@ class HYOJO_OT_load_model(bpy.types.Operator, ImportHelper):
         return {"FINISHED"}
 
 
-class HYOJO_OT_save_model_as(bpy.types.Operator, ExportHelper):
+class HYOJO_OT_save_model_as(_ModelFileBrowser, bpy.types.Operator, ExportHelper):
     """Save a copy of the current model"""
     bl_idname = "hyojo.save_model_as"
     bl_label = "Save Model As"
-    filename_ext = ".hyojo"
-    filter_glob: bpy.props.StringProperty(default="*.hyojo", options={"HIDDEN"})
 
     def execute(self, context):
         s = settings(context)
