@@ -1,5 +1,7 @@
-"""Run by test_ui_session.py: a zip without the native module still enables and registers the
-error panel only. Writes a JSON report. blender -b --factory-startup --python THIS -- REPORT.json ZIP"""
+"""Run by blender_tests/test_blender_classes.py: a zip without the native module still enables
+and registers the error panel only. Writes a JSON report.
+
+blender -b --factory-startup --python THIS -- REPORT.json ZIP"""
 import json
 import sys
 import traceback

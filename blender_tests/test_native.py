@@ -1,4 +1,5 @@
-"""The native module inside real Blender: it loads, builds a model and generates like numpy says."""
+"""hyojo.native inside real Blender: the compiled module loads, builds a model and generates as
+numpy says."""
 import numpy as np
 import pytest
 

@@ -1,6 +1,6 @@
-"""Speech on the timeline in real Blender: the paper's ten words, VOICEVOX and .lab timing, sound."""
+"""hyojo.api.speech in real Blender: the paper's ten words, VOICEVOX and .lab timing, sound, scripts
+and baked speech."""
 import json
-import os
 import struct
 import wave
 
@@ -9,7 +9,6 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
-from hyojo.blender import mesh_arrays  # noqa: E402
 from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
 
 PAPER_WORDS = [  # word, vowel targets in order, number of lip closures
@@ -18,23 +17,9 @@ PAPER_WORDS = [  # word, vowel targets in order, number of lip closures
     ("ソビエト", "oieo", 1), ("法政", "oue", 0)]
 
 
-@pytest.fixture(scope="module")
-def face(mesh_db, tmp_path_factory):
-    import hyojo
-    import hyojo.api as api
-    from hyojo.core.model.model import build_model
-    hyojo.register()
-    bpy.ops.wm.read_homefile(use_empty=True)
-    path = str(tmp_path_factory.mktemp("speech") / "m.hyojo")
-    build_model(mesh_db.without(["s011"])).save(path)
-    bpy.context.scene.hyojo.model_path = path
-    mesh = mesh_db.topology
-    obj = bpy.data.objects.new("face", mesh_arrays.new_mesh("face", mesh_db.expression_mesh("s011", "neutral"),
-                                                             mesh.face_offsets, mesh.face_indices))
-    bpy.context.scene.collection.objects.link(obj)
-    api.add_expression_shape_keys(obj, api.load_model(path))
-    yield obj
-    hyojo.unregister()
+@pytest.fixture
+def face(keyed_face):
+    return keyed_face
 
 
 def curves(action):
@@ -182,18 +167,3 @@ def test_baked_speech_matches_the_generated_sequence(face):
     # The curve is not the straight line to the final shape half way.
     half = model.displacement_at("a", 1.0, 0.5)
     assert np.abs(half - 0.5 * model.displacement("a", 1.0)).max() > 1e-4
-
-
-def test_render_section_sets_up_and_renders_a_contact_sheet(face, tmp_path):
-    import hyojo.api as api
-    bpy.context.view_layer.objects.active = face
-    api.animate_text(face, "あい", start_frame=4000)
-    s = bpy.context.scene.hyojo_render
-    s.engine, s.resolution_x, s.resolution_y, s.samples = "WORKBENCH", 96, 72, 1
-    s.sheet_path = str(tmp_path / "sheet.png")
-    assert bpy.ops.hyojo.setup_render() == {"FINISHED"}
-    assert bpy.context.scene.camera.name == "Hyojo camera"
-    assert {"Hyojo key", "Hyojo fill", "Hyojo rim"} <= {o.name for o in bpy.data.objects}
-    assert face.data.materials[0].name == "Hyojo skin"
-    assert bpy.ops.hyojo.render_contact_sheet() == {"FINISHED"}
-    assert (tmp_path / "sheet.png").stat().st_size > 1000

@@ -1,6 +1,7 @@
-"""The installable zip in fresh Blender sessions (separate processes with their own user folders):
-a real window under Xvfb for the operators, undo and screenshots; and a zip without its native
-module, which must enable with the error panel instead of a traceback."""
+"""hyojo.blender_classes through the installable zip, in fresh Blender sessions (separate processes
+with their own user folders): a real window under Xvfb for the operators, undo and screenshots,
+and everything unregistered on disable; and a zip without its native module, which must enable
+with the error panel instead of a traceback. The sessions' scripts are in scenarios/."""
 import json
 import os
 import shutil
@@ -9,8 +10,8 @@ import sys
 
 import pytest
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENARIOS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
 
 if "bpy" in sys.modules:
     pytest.skip("starts its own Blender processes; run from plain Python", allow_module_level=True)
@@ -39,7 +40,7 @@ def test_zip_in_a_real_window(tmp_path, mesh_db_dir):
                    env=blender_env(tmp_path), capture_output=True, timeout=120)
     shots = os.environ.get("HYOJO_SCREENSHOTS", str(tmp_path))
     r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1700x1500x24", "blender", "-p", "0", "0", "1600", "1400",
-                        "--python", os.path.join(HERE, "scenario_ui_session.py"), "--", str(report),
+                        "--python", os.path.join(SCENARIOS, "scenario_ui_session.py"), "--", str(report),
                         package(tmp_path), mesh_db_dir, os.path.join(mesh_db_dir, "s011", "neutral.obj"), shots],
                        env=blender_env(tmp_path), capture_output=True, text=True, timeout=600)
     assert report.exists(), r.stdout[-3000:] + r.stderr[-3000:]
@@ -56,7 +57,7 @@ def test_zip_in_a_real_window(tmp_path, mesh_db_dir):
 
 def test_zip_without_native_module_shows_the_error_panel(tmp_path):
     report = tmp_path / "report.json"
-    subprocess.run(["blender", "-b", "--factory-startup", "--python", os.path.join(HERE, "scenario_missing_native.py"),
+    subprocess.run(["blender", "-b", "--factory-startup", "--python", os.path.join(SCENARIOS, "scenario_missing_native.py"),
                     "--", str(report), package(tmp_path, "--without-native")],
                    env=blender_env(tmp_path), capture_output=True, text=True, timeout=300)
     result = json.loads(report.read_text())

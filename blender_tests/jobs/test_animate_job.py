@@ -1,5 +1,6 @@
-"""The demo pipeline at small size: sample database -> model -> a new face says a word -> MP4 with
-sound and a contact sheet, all through bin/hyojo (real headless Blender, real EEVEE renders)."""
+"""hyojo.jobs.animate_job, as the demo pipeline runs it at small size: sample database -> model ->
+a new face says a word -> MP4 with sound and a contact sheet, all through bin/hyojo (real
+headless Blender, real EEVEE renders)."""
 import json
 import os
 import shutil

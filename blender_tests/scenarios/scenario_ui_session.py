@@ -1,6 +1,6 @@
-"""Run by test_ui_session.py in a real Blender window (under Xvfb): install the zip, enable it,
-build a model with the operator, generate keys, undo, take screenshots, disable. Writes a JSON
-report to the path after '--'.
+"""Run by blender_tests/test_blender_classes.py in a real Blender window (under Xvfb): install the
+zip, enable it, build a model with the operator, generate keys, undo, take screenshots, disable.
+Writes a JSON report to the path after '--'.
 
 blender --factory-startup --python scenario_ui_session.py -- REPORT.json ZIP DB_DIR FACE.obj SHOTS_DIR"""
 import json

@@ -1,0 +1,73 @@
+"""hyojo.api.face in Blender: expression keys through the face fit, on the template topology and
+on a remeshed, moved copy fitted from landmark empties."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+from blender_scene import HELD_OUT, face_object, key_positions  # noqa: E402
+from hyojo.blender import shape_keys  # noqa: E402
+from hyojo.core.meshio import read_mesh  # noqa: E402
+from hyojo.core.model.database import read_landmarks_json  # noqa: E402
+from hyojo.core.naming import PRESETS  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_keys_match_the_command_line_for_the_template_topology(scene, mesh_db, mesh_db_dir, model_path, tmp_path):
+    import hyojo.api as api
+    obj = face_object(mesh_db)
+    names = api.add_expression_shape_keys(obj, api.load_model(model_path))
+    assert names == list(PRESETS["hyojo"].values())
+    for expression in ("a", "smile_open"):
+        out = tmp_path / ("%s.obj" % expression)
+        subprocess.run([os.path.join(REPO, "bin", "hyojo"), "generate", "--model", model_path, "--face",
+                        os.path.join(mesh_db_dir, HELD_OUT, "neutral.obj"), "--expression", expression,
+                        "--out", str(out)], check=True, capture_output=True)
+        np.testing.assert_allclose(key_positions(obj, expression), read_mesh(out).vertices, atol=2e-4)
+
+
+def test_face_anywhere_and_remeshed(scene, mesh_db, mesh_db_dir, model_path):
+    """A remeshed copy (different topology) rotated, scaled and moved in the scene, registered
+    from landmark empties, gets keys within 1 mm of the template-topology result."""
+    import hyojo.api as api
+    model = api.load_model(model_path)
+    reference = face_object(mesh_db, "reference")
+    api.add_expression_shape_keys(reference, model)
+    ref_basis = shape_keys.basis_positions(reference)
+
+    obj = face_object(mesh_db, "remeshed", remesh=True)
+    obj.location = (3.0, -2.0, 1.0)
+    obj.rotation_euler = (1.5708, 0.0, 0.4)
+    obj.scale = (0.01, 0.01, 0.01)
+    bpy.context.view_layer.update()
+    landmarks, _ = read_landmarks_json(os.path.join(mesh_db_dir, HELD_OUT, "neutral.landmarks.json"))
+    from mathutils import Vector
+    for name, p in landmarks.items():
+        empty = bpy.data.objects.new("hyojo_lm:" + name, None)
+        bpy.context.scene.collection.objects.link(empty)
+        empty.location = obj.matrix_world @ Vector(p)
+        empty.parent = obj
+        empty.matrix_parent_inverse = obj.matrix_world.inverted()
+    bpy.context.view_layer.update()
+    assert bpy.ops.hyojo.add_expression_keys() == {"FINISHED"}
+
+    # Expected: the template result interpolated at the remeshed vertices (midpoints of edges, centres).
+    from hyojo import native
+    basis = shape_keys.basis_positions(obj)
+    bound = native.load().bind_to_surface(ref_basis, mesh_db.topology.face_offsets, mesh_db.topology.face_indices, basis)
+    errors = {}
+    for expression in ("a", "u", "smile_open"):
+        expected = np.zeros_like(basis)
+        native.load().apply_binding(bound["vertices"], bound["weights"], np.ones(len(basis), np.float32),
+                                    key_positions(reference, expression) - ref_basis, expected)
+        got = key_positions(obj, expression) - basis
+        e = np.linalg.norm(got - expected, axis=1) * 10.0  # cm -> mm
+        errors[expression] = (float(e.mean()), float(np.percentile(e, 99)))
+    print("remeshed copy, mm (mean, p99):", json.dumps(errors))
+    for mean, p99 in errors.values():
+        assert mean < 0.3 and p99 < 1.0, errors

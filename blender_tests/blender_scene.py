@@ -1,0 +1,77 @@
+"""Fixtures and helpers for the tests of the Blender layer (api/, blender/, editor/ here): the
+add-on registered, a model without the held-out subject, and that subject's face as a mesh.
+Each folder's conftest.py imports the fixtures; bpy is imported only inside them, so plain
+Python still collects (and skips) those tests."""
+import numpy as np
+import pytest
+
+HELD_OUT = "s011"
+_built = {}
+
+
+@pytest.fixture(scope="module")
+def addon():
+    import hyojo
+    hyojo.register()
+    yield hyojo
+    hyojo.unregister()
+
+
+@pytest.fixture(scope="session")
+def model_path(tmp_path_factory, mesh_db):
+    """A model of every subject but HELD_OUT, built once per session."""
+    if "path" not in _built:
+        from hyojo.core.model.model import build_model
+        path = str(tmp_path_factory.mktemp("model") / "face.hyojo")
+        build_model(mesh_db.without([HELD_OUT])).save(path)
+        _built["path"] = path
+    return _built["path"]
+
+
+@pytest.fixture
+def scene(addon, model_path):
+    import bpy
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.hyojo.model_path = model_path
+    return bpy.context.scene
+
+
+@pytest.fixture(scope="module")
+def keyed_face(addon, model_path, mesh_db):
+    """HELD_OUT's neutral with Hyojo's expression keys, in an empty scene, for a whole module."""
+    import bpy
+    import hyojo.api as api
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.hyojo.model_path = model_path
+    obj = face_object(mesh_db)
+    api.add_expression_shape_keys(obj, api.load_model(model_path))
+    return obj
+
+
+def face_object(mesh_db, name="face", remesh=False):
+    """HELD_OUT's neutral as a new active mesh object (subdivided and triangulated with remesh)."""
+    import bmesh
+    import bpy
+    from hyojo.blender import mesh_arrays
+    mesh = mesh_db.topology
+    vertices = mesh_db.expression_mesh(HELD_OUT, "neutral")
+    data = mesh_arrays.new_mesh(name, vertices, mesh.face_offsets, mesh.face_indices)
+    if remesh:
+        bm = bmesh.new()
+        bm.from_mesh(data)
+        bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=1, use_grid_fill=True)
+        bmesh.ops.triangulate(bm, faces=bm.faces[:])
+        bm.to_mesh(data)
+        bm.free()
+    obj = bpy.data.objects.new(name, data)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    return obj
+
+
+def key_positions(obj, name):
+    block = obj.data.shape_keys.key_blocks[name]
+    co = np.empty(3 * len(block.data), np.float32)
+    block.data.foreach_get("co", co)
+    return co.reshape(-1, 3)
