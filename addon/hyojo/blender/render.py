@@ -13,6 +13,13 @@ from mathutils import Matrix, Vector
 from ..core.atomic import replacing
 
 MATERIAL = "Hyojo skin"
+# Framing from the landmarks: the picture's centre lies this share of the way from the eyes to the
+# chin (about the nose tip), and the picture is this many eye-to-chin distances high (forehead
+# and chin with some room around them).
+CENTRE_TOWARDS_CHIN = 0.35
+HEIGHT_PER_EYES_TO_CHIN = 2.6
+FRAME_MARGIN = 1.05    # the face's height fills the frame but for this much room
+LIGHT_SIZE = 0.6       # area lights this share of the face's height: soft, but still modelling
 
 
 def face_frame(obj, binding, landmarks=None):
@@ -25,8 +32,8 @@ def face_frame(obj, binding, landmarks=None):
     if landmarks and {"pupil_left", "pupil_right", "lm08"} <= set(landmarks):
         points = [obj.matrix_world @ Vector(landmarks[n]) for n in ("pupil_left", "pupil_right", "lm08")]
         eyes = (points[0] + points[1]) / 2
-        centre = eyes + 0.35 * (points[2] - eyes)
-        height = 2.6 * (eyes - points[2]).length
+        centre = eyes + CENTRE_TOWARDS_CHIN * (points[2] - eyes)
+        height = HEIGHT_PER_EYES_TO_CHIN * (eyes - points[2]).length
     else:
         corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
         centre = sum(corners, Vector()) / 8
@@ -78,7 +85,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     if cam.name not in scene.collection.objects:
         scene.collection.objects.link(cam)
     sensor_fit = cam_data.sensor_width
-    distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * 1.05
+    distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * FRAME_MARGIN
     cam.location = centre + forward * distance
     _look_at(cam, centre, up)
     scene.camera = cam
@@ -88,7 +95,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     for name, sign, yaw, pitch, power in rig:
         data = bpy.data.lights.get("Hyojo " + name) or bpy.data.lights.new("Hyojo " + name, "AREA")
         data.energy = power * distance ** 2  # same light on the face whatever the scene's scale
-        data.size = height * 0.6
+        data.size = height * LIGHT_SIZE
         light = bpy.data.objects.get("Hyojo " + name) or bpy.data.objects.new("Hyojo " + name, data)
         if light.name not in scene.collection.objects:
             scene.collection.objects.link(light)

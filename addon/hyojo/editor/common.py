@@ -37,15 +37,16 @@ class SidebarPanel:
 
 class Progress:
     """Blender's progress bar and status text for long work, as a (fraction, text) callback."""
+    STEPS = 1000  # the bar's resolution: a tenth of a percent
 
     def __init__(self, context, label):
         self.wm = context.window_manager
         self.workspace = getattr(context, "workspace", None)
         self.label = label
-        self.wm.progress_begin(0, 1000)
+        self.wm.progress_begin(0, self.STEPS)
 
     def __call__(self, fraction, text):
-        self.wm.progress_update(int(1000 * max(0.0, min(1.0, fraction))))
+        self.wm.progress_update(int(self.STEPS * max(0.0, min(1.0, fraction))))
         if self.workspace is not None:
             self.workspace.status_text_set("%s: %d%% %s" % (self.label, round(100 * fraction), text))
 

@@ -3,7 +3,7 @@ import bpy
 import numpy as np
 
 from ... import api
-from ...blender import shape_keys
+from ...blender import mesh_arrays, shape_keys
 from ...blender.landmarks import add_landmark_empty, landmark_name, landmarks_from_empties
 from ...core.fit.face_fit import FRAME_LANDMARKS, similarity_fit
 from ..common import FaceOperator, Progress, report_failure
@@ -71,23 +71,24 @@ class HYOJO_OT_add_landmarks(_ObjectModeFaceOperator):
             model = api.load_model(context.scene.hyojo.model_path)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
-        template = model.landmarks
-        names = [n for n in PLACED_LANDMARKS if n in template]
-        # Rough placement: the template's bounding box onto the mesh's (artists then refine).
-        source = model.template_vertices
-        target = np.empty(3 * len(obj.data.vertices), np.float32)
-        obj.data.vertices.foreach_get("co", target)
-        target = target.reshape(-1, 3)
-        lo, hi = source.min(axis=0), source.max(axis=0)
-        tlo, thi = target.min(axis=0), target.max(axis=0)
-        s, r, t = similarity_fit(np.array([lo, hi, [lo[0], hi[1], lo[2]]]), np.array([tlo, thi, [tlo[0], thi[1], tlo[2]]]))
+        target = mesh_arrays.vertex_positions(obj.data)
+        s, r, t = _bounding_box_fit(model.template_vertices, target)
         existing = set(landmarks_from_empties(obj))
         collection = obj.users_collection[0] if obj.users_collection else context.scene.collection
-        size = LANDMARK_SIZE * float(np.linalg.norm(thi - tlo))
-        for name in names:
-            if name not in existing:
-                add_landmark_empty(obj, name, s * r @ np.array(template[name]) + t, size, [collection])
+        size = LANDMARK_SIZE * float(np.linalg.norm(target.max(axis=0) - target.min(axis=0)))
+        for name in PLACED_LANDMARKS:
+            if name in model.landmarks and name not in existing:
+                add_landmark_empty(obj, name, s * r @ np.array(model.landmarks[name]) + t, size, [collection])
         return {"FINISHED"}
+
+
+def _bounding_box_fit(source, target):
+    """Rough placement, for the artist to refine: the similarity (s, R, t) that takes three corners
+    of the source's bounding box onto the same corners of the target's."""
+    def corners(points):
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        return np.array([lo, hi, [lo[0], hi[1], lo[2]]])
+    return similarity_fit(corners(source), corners(target))
 
 
 class HYOJO_OT_snap_landmark(bpy.types.Operator):

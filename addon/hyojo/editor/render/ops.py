@@ -48,7 +48,8 @@ class HYOJO_OT_render_contact_sheet(FaceOperator):
         progress = Progress(context, "Hyojo: contact sheet")
         try:
             path, tiles, _grid = api.render_contact_sheet(context.scene, context.active_object,
-                                                          context.scene.hyojo_render.sheet_path, **_render_settings(context))
+                                                          context.scene.hyojo_render.sheet_path,
+                                                          **_render_settings(context))
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         finally:

@@ -18,7 +18,8 @@ class HYOJO_OT_animate_speech(FaceOperator):
             if s.source == "SCRIPT":
                 return self._report_script(api.animate_script(obj, s.timing_file, s.start_frame, **options))
             if s.source == "TEXT":
-                result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound, **options)
+                result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound,
+                                          **options)
             elif s.source == "VOICEVOX":
                 result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
                                               **options)
