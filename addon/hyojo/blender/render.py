@@ -10,7 +10,16 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
+from ..core.atomic import replacing
+
 MATERIAL = "Hyojo skin"
+# Framing from the landmarks: the picture's centre lies this share of the way from the eyes to the
+# chin (about the nose tip), and the picture is this many eye-to-chin distances high (forehead
+# and chin with some room around them).
+CENTRE_TOWARDS_CHIN = 0.35
+HEIGHT_PER_EYES_TO_CHIN = 2.6
+FRAME_MARGIN = 1.05    # the face's height fills the frame but for this much room
+LIGHT_SIZE = 0.6       # area lights this share of the face's height: soft, but still modelling
 
 
 def face_frame(obj, binding, landmarks=None):
@@ -23,8 +32,8 @@ def face_frame(obj, binding, landmarks=None):
     if landmarks and {"pupil_left", "pupil_right", "lm08"} <= set(landmarks):
         points = [obj.matrix_world @ Vector(landmarks[n]) for n in ("pupil_left", "pupil_right", "lm08")]
         eyes = (points[0] + points[1]) / 2
-        centre = eyes + 0.35 * (points[2] - eyes)
-        height = 2.6 * (eyes - points[2]).length
+        centre = eyes + CENTRE_TOWARDS_CHIN * (points[2] - eyes)
+        height = HEIGHT_PER_EYES_TO_CHIN * (eyes - points[2]).length
     else:
         corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
         centre = sum(corners, Vector()) / 8
@@ -76,7 +85,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     if cam.name not in scene.collection.objects:
         scene.collection.objects.link(cam)
     sensor_fit = cam_data.sensor_width
-    distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * 1.05
+    distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * FRAME_MARGIN
     cam.location = centre + forward * distance
     _look_at(cam, centre, up)
     scene.camera = cam
@@ -86,7 +95,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     for name, sign, yaw, pitch, power in rig:
         data = bpy.data.lights.get("Hyojo " + name) or bpy.data.lights.new("Hyojo " + name, "AREA")
         data.energy = power * distance ** 2  # same light on the face whatever the scene's scale
-        data.size = height * 0.6
+        data.size = height * LIGHT_SIZE
         light = bpy.data.objects.get("Hyojo " + name) or bpy.data.objects.new("Hyojo " + name, data)
         if light.name not in scene.collection.objects:
             scene.collection.objects.link(light)
@@ -133,10 +142,9 @@ def render_movie(scene, path, frame_start, frame_end):
     scene.render.ffmpeg.constant_rate_factor = "MEDIUM"
     scene.render.ffmpeg.audio_codec = "AAC" if has_sound(scene) else "NONE"
     scene.render.use_file_extension = False
-    tmp = os.path.join(os.path.dirname(path), ".tmp-" + os.path.basename(path))
-    scene.render.filepath = tmp
-    bpy.ops.render.render(animation=True)
-    os.replace(tmp, path)
+    with replacing(path) as tmp:
+        scene.render.filepath = tmp
+        bpy.ops.render.render(animation=True)
     return path
 
 
@@ -173,11 +181,11 @@ def contact_sheet(scene, frames, path, columns=6, labels=None):
             sheet[r * h:(r + 1) * h, (k % columns) * w:(k % columns + 1) * w] = tile
         out = bpy.data.images.new("Hyojo contact sheet", columns * w, rows * h, alpha=True)
         out.pixels.foreach_set(sheet.ravel())
-        out.filepath_raw = os.path.join(folder, "sheet.png")
         out.file_format = "PNG"
-        out.save()
+        with replacing(path) as tmp:
+            out.filepath_raw = tmp
+            out.save()
         bpy.data.images.remove(out)
-        shutil.move(os.path.join(folder, "sheet.png"), path)
     finally:
         settings.file_format = old_format
         scene.render.use_stamp = False

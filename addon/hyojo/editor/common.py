@@ -19,6 +19,15 @@ def report_failure(operator, error):
     return {"CANCELLED"}
 
 
+class FaceOperator(bpy.types.Operator):
+    """Base of the operators that work on the active mesh (the face)."""
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+
 class SidebarPanel:
     """Where every Hyojo panel lives: the 3D view's sidebar, tab Hyojo."""
     bl_space_type = "VIEW_3D"
@@ -28,15 +37,16 @@ class SidebarPanel:
 
 class Progress:
     """Blender's progress bar and status text for long work, as a (fraction, text) callback."""
+    STEPS = 1000  # the bar's resolution: a tenth of a percent
 
     def __init__(self, context, label):
         self.wm = context.window_manager
         self.workspace = getattr(context, "workspace", None)
         self.label = label
-        self.wm.progress_begin(0, 1000)
+        self.wm.progress_begin(0, self.STEPS)
 
     def __call__(self, fraction, text):
-        self.wm.progress_update(int(1000 * max(0.0, min(1.0, fraction))))
+        self.wm.progress_update(int(self.STEPS * max(0.0, min(1.0, fraction))))
         if self.workspace is not None:
             self.workspace.status_text_set("%s: %d%% %s" % (self.label, round(100 * fraction), text))
 
