@@ -18,7 +18,7 @@ def _mesh_key(obj):
     return obj.data.session_uid if hasattr(obj.data, "session_uid") else obj.data.name
 
 
-def register_face(obj, model, landmarks=None, progress=None):
+def fit_face(obj, model, landmarks=None, progress=None):
     """Fit the model's template to `obj`'s mesh and keep the fit on the mesh: direct for the
     template topology, else from landmarks (a dict name -> xyz in the object's coordinates, or the
     empties parented to it). Returns the fit."""
@@ -32,6 +32,10 @@ def register_face(obj, model, landmarks=None, progress=None):
     fit = face_fit.bind_face(model, vertices, offsets, indices, landmarks, progress=progress)
     _store_fit(obj, fit)
     return fit
+
+
+# The name this function had before "registration" came to mean scans only; kept for scripts.
+register_face = fit_face
 
 
 def _store_fit(obj, fit):
@@ -70,7 +74,7 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     """One shape key per expression on `obj` (its Basis is the neutral). Replaces only keys Hyojo
     made; returns the key names. `strengths` (expression -> q) overrides `strength` per expression."""
     names = key_names(naming)
-    fit = register_face(obj, model, landmarks, progress=progress)
+    fit = fit_face(obj, model, landmarks, progress=progress)
     strengths = strengths or {}
     displacements = {names[e]: fit.displacement(model, e, strengths.get(e, strength)) for e in model.expressions}
     try:

@@ -8,11 +8,9 @@ from ..blender import shape_keys
 from ..blender.paths import bpy_path
 from ..core.errors import HyojoError
 from ..core.naming import PRESETS, key_names
+from ..core.speech.mouth_plan import EXPRESSION_RAMP_SECONDS
 from .face import binding_of
 
-# A held script expression ([expression NAME SECONDS]) eases in and out over this long each way,
-# so the next line starts after hold + 2 ramps (+ the script's gap).
-EXPRESSION_RAMP_SECONDS = 0.35
 
 
 def _speech_names(obj, naming):
@@ -72,7 +70,7 @@ def _mora_frames(timeline, track, start_frame):
         if t.mora >= 0 and (t.mora not in best or PRIORITY[t.kind] > PRIORITY[best[t.mora].kind]):
             best[t.mora] = t
     return [(int(start_frame + best[k].frame), tm.mora.text) for k, tm in enumerate(timeline.morae)
-            if tm.mora.kind != "pause" and k in best]
+            if not tm.mora.is_pause and k in best]
 
 
 def bake_shapes(obj, model, track, strengths=None):
@@ -164,7 +162,7 @@ def _script_utterance(obj, u, start, start_frame, fps, easing, a, naming):
     from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
     morae = text_to_morae(u.text)
     rate = u.rate or MORAE_PER_SECOND_DEFAULT
-    if u.end is not None and any(m.kind != "pause" for m in morae):
+    if u.end is not None and any(not m.is_pause for m in morae):
         room = u.end - start - LEAD_SECONDS - TAIL_SECONDS
         rate = max(rate, len(morae) / room) if room > 0 else rate
     timeline = plan_timing(morae, rate=rate, fps=fps, start=LEAD_SECONDS)

@@ -126,7 +126,13 @@ class MouthTrack:
     targets: List[Target]    # snapped targets (frame, weights, kind)
 
 
-def expression_track(expression, hold_seconds, fps, ramp_seconds=0.35, easing="sigmoid", a=None) -> MouthTrack:
+# A held expression ([expression NAME SECONDS] in a script) eases in and out over this long each way:
+# about two morae at the default rate, slow enough to read as deliberate rather than spoken.
+EXPRESSION_RAMP_SECONDS = 0.35
+
+
+def expression_track(expression, hold_seconds, fps, ramp_seconds=EXPRESSION_RAMP_SECONDS, easing="sigmoid",
+                     a=None) -> MouthTrack:
     """A held expression: neutral, eased in over ``ramp_seconds``, held, eased out."""
     if expression not in CHANNELS:
         raise HyojoError("unknown expression %r (use %s)" % (expression, ", ".join(CHANNELS)))
