@@ -8,7 +8,7 @@ import pytest
 from hyojo import cli_morae
 from hyojo.core.errors import HyojoError
 
-from .speech.timing_samples import LAB_SECONDS, QUERY
+from core.speech.timing_samples import LAB_SECONDS, QUERY
 
 
 def parse(*argv):

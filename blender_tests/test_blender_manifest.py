@@ -3,7 +3,7 @@ import ast
 import os
 import re
 
-PACKAGE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "addon", "hyojo")
+PACKAGE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "addon", "hyojo")
 
 
 def test_bl_info_and_manifest_versions_agree():

@@ -7,7 +7,7 @@ import numpy as np
 
 from hyojo.core.meshio import read_mesh
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HYOJO = os.path.join(REPO, "bin", "hyojo")
 
 
