@@ -1,7 +1,9 @@
 # GoogleTest suite: links hyojo_core only (no Python).
 find_package(GTest REQUIRED)
-file(GLOB HYOJO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One test_<unit>.cpp per core source, in the folder that mirrors native/core/src/hyojo/.
+file(GLOB_RECURSE HYOJO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(hyojo_cpp_tests ${HYOJO_TEST_SOURCES})
+target_include_directories(hyojo_cpp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hyojo_cpp_tests PRIVATE hyojo_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(hyojo_cpp_tests PRIVATE HYOJO_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
 include(GoogleTest)

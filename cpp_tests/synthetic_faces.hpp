@@ -3,7 +3,7 @@
 #pragma once
 #include <random>
 
-#include "hyojo/model.hpp"
+#include "hyojo/model/model.hpp"
 
 namespace hyojo::test_data {
 

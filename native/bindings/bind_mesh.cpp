@@ -1,7 +1,7 @@
 // Mesh IO bindings: read_mesh returns numpy arrays that own the parsed data.
 #include <pybind11/stl.h>
 
-#include "hyojo/mesh.hpp"
+#include "hyojo/mesh/mesh.hpp"
 #include "numpy_bridge.hpp"
 
 namespace py = pybind11;

@@ -2,9 +2,9 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
-#include "hyojo/easing.hpp"
-#include "hyojo/model.hpp"
-#include "hyojo/model_file.hpp"
+#include "hyojo/model/easing.hpp"
+#include "hyojo/model/model.hpp"
+#include "hyojo/model/model_file.hpp"
 #include "numpy_bridge.hpp"
 
 namespace py = pybind11;
@@ -45,8 +45,6 @@ py::dict transfer_info(const TransferVector& t) {
 }  // namespace
 
 void bind_model(py::module_& m) {
-  m.def("ease", [](double t, const std::string& easing, double a) { return ease(t, easing_from_name(easing), a); },
-        py::arg("t"), py::arg("easing") = "sigmoid", py::arg("a") = kDefaultSigmoidA);
   m.attr("default_sigmoid_a") = kDefaultSigmoidA;
   m.attr("model_format_version") = kModelFormatVersion;
 

@@ -1,5 +1,5 @@
 // PCA binding: the core's snapshot PCA on a numpy matrix, for benchmarks and analysis scripts.
-#include "hyojo/pca.hpp"
+#include "hyojo/model/pca.hpp"
 #include "numpy_bridge.hpp"
 
 namespace py = pybind11;

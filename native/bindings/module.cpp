@@ -9,7 +9,7 @@ void bind_mesh(py::module_& m);
 void bind_model(py::module_& m);
 void bind_pca(py::module_& m);
 void bind_registration(py::module_& m);
-void bind_surface_transfer(py::module_& m);
+void bind_face_fit(py::module_& m);
 
 PYBIND11_MODULE(_native, m) {
   m.doc() = "Hyojo native core (C++17: Eigen, libsvm, OpenMesh)";
@@ -20,5 +20,5 @@ PYBIND11_MODULE(_native, m) {
   bind_model(m);
   bind_pca(m);
   bind_registration(m);
-  bind_surface_transfer(m);
+  bind_face_fit(m);
 }

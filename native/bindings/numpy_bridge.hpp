@@ -53,4 +53,24 @@ py::array vector_to_numpy(std::vector<T> v) {
   return py::array_t<T>({n}, owned->data(), free_when_done);
 }
 
+// An options struct as a Python class whose keyword constructor sets fields by name, so a new
+// field is one def_readwrite; an unknown name is an error rather than a silent default.
+template <typename T>
+py::class_<T> options_class(py::module_& m, const char* name, const char* doc) {
+  py::class_<T> c(m, name, doc);
+  const std::string type_name = name;
+  c.def(py::init([type_name](const py::kwargs& kwargs) {
+    T value;
+    py::object self = py::cast(&value, py::return_value_policy::reference);
+    for (const auto& item : kwargs) {
+      const std::string key = py::str(item.first);
+      if (key.empty() || key[0] == '_' || !py::hasattr(self, key.c_str()))
+        throw Error(type_name + ": no option '" + key + "'");
+      py::setattr(self, key.c_str(), item.second);
+    }
+    return value;
+  }));
+  return c;
+}
+
 }  // namespace hyojo::bindings

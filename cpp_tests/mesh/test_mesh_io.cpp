@@ -1,0 +1,81 @@
+// Mesh IO: OBJ and PLY round trips with colours, file order kept, bad files named in errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "hyojo/error.hpp"
+#include "hyojo/mesh/mesh.hpp"
+
+using namespace hyojo;
+
+namespace {
+
+std::string temp_path(const std::string& name) { return std::string(HYOJO_TEST_TMPDIR) + "/" + name; }
+
+Mesh quad_strip() {
+  Mesh m;
+  m.vertices.resize(6, 3);
+  m.vertices << 0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0.5f, 2, 1, 0;
+  m.colors = RowMatrixX3f::Constant(6, 3, 0.2f);
+  m.colors(4, 0) = 1.f;
+  m.face_offsets = {0, 4, 8};
+  m.face_indices = {0, 1, 4, 3, 1, 2, 5, 4};
+  return m;
+}
+
+}  // namespace
+
+TEST(MeshIo, RoundTripsObjAndPly) {
+  for (const char* name : {"strip.obj", "strip.ply"}) {
+    for (bool binary : {true, false}) {
+      const Mesh m = quad_strip();
+      write_mesh(temp_path(name), m, binary);
+      const Mesh back = read_mesh(temp_path(name));
+      ASSERT_EQ(back.vertex_count(), 6) << name;
+      EXPECT_TRUE(back.vertices.isApprox(m.vertices, 1e-5f)) << name;
+      ASSERT_EQ(back.colors.rows(), 6) << name;
+      EXPECT_NEAR(back.colors(4, 0), 1.f, 1e-2f) << name;
+      EXPECT_NEAR(back.colors(0, 1), 0.2f, 1e-2f) << name;
+      EXPECT_EQ(back.face_indices, m.face_indices) << name;
+      EXPECT_EQ(back.face_offsets, m.face_offsets) << name;
+    }
+  }
+}
+
+TEST(MeshIo, KeepsVertexOrderOfNonManifoldFilesAndPointClouds) {
+  const std::string path = temp_path("nonmanifold.obj");
+  {
+    std::ofstream f(path);
+    f << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nv 5 5 5\nf 1 2 3\nf 2 3 4\nf 1 2 4\n";
+  }
+  const Mesh m = read_mesh(path);
+  EXPECT_EQ(m.vertex_count(), 5);  // OpenMesh's kernel would duplicate vertices here
+  EXPECT_EQ(m.face_count(), 3);
+  EXPECT_EQ(m.vertices(4, 0), 5.f);
+
+  const std::string cloud = temp_path("cloud.obj");
+  {
+    std::ofstream f(cloud);
+    f << "v 0 0 0 0.1 0.2 0.3\nv 1 0 0 0.4 0.5 0.6\n";
+  }
+  const Mesh c = read_mesh(cloud);
+  EXPECT_EQ(c.vertex_count(), 2);
+  EXPECT_EQ(c.face_count(), 0);
+  ASSERT_EQ(c.colors.rows(), 2);
+  EXPECT_NEAR(c.colors(1, 2), 0.6f, 1e-6f);
+}
+
+TEST(MeshIo, BadFilesNameThemselves) {
+  const std::string empty = temp_path("empty.obj");
+  { std::ofstream f(empty); }
+  const std::string nan = temp_path("nan.obj");
+  { std::ofstream f(nan); f << "v 0 0 0\nv nan 1 0\nv 0 1 0\nf 1 2 3\n"; }
+  for (const std::string& path : {empty, nan, temp_path("missing.ply"), temp_path("mesh.stl")}) {
+    try {
+      read_mesh(path);
+      FAIL() << path << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}

@@ -1,0 +1,116 @@
+// The block nested-dissection ordering of the non-rigid ICP's normal equations.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "hyojo/error.hpp"
+#include "hyojo/scan/nested_dissection.hpp"
+
+using namespace hyojo;
+using namespace hyojo::registration;
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+// The NICP's matrix on a side x side grid of vertices: a dense 4x4 data block at every other
+// vertex, and a stiffness term that couples the same unknown of neighbouring vertices. Lower triangle.
+SpMat nicp_like_matrix(int side) {
+  const int n = side * side;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Matrix4d> blocks(n, Eigen::Matrix4d::Identity() * 1e-8);
+  std::vector<Eigen::Triplet<double>> trips;
+  for (int i = 0; i < n; i += 2) {
+    const Eigen::Vector4d v(u(rng), u(rng), u(rng), 1.0);
+    blocks[i] += v * v.transpose();
+  }
+  auto edge = [&](int i, int j) {
+    for (int k = 0; k < 4; ++k) {
+      blocks[i](k, k) += 4.0;
+      blocks[j](k, k) += 4.0;
+      trips.emplace_back(4 * std::max(i, j) + k, 4 * std::min(i, j) + k, -4.0);
+    }
+  };
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      if (x + 1 < side) edge(y * side + x, y * side + x + 1);
+      if (y + 1 < side) edge(y * side + x, (y + 1) * side + x);
+    }
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 4; ++c)
+      for (int r = c; r < 4; ++r) trips.emplace_back(4 * i + r, 4 * i + c, blocks[i](r, c));
+  SpMat A(4 * n, 4 * n);
+  A.setFromTriplets(trips.begin(), trips.end());
+  return A;
+}
+
+}  // namespace
+
+TEST(NestedDissection, IsAPermutationThatKeepsEachBlockTogether) {
+  const SpMat A = nicp_like_matrix(30);
+  const std::vector<int> order = block_nested_dissection(A, 4);
+  ASSERT_EQ(order.size(), static_cast<size_t>(A.rows()));
+  std::vector<int> seen(order.size(), 0);
+  for (int k : order) {
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, A.rows());
+    ++seen[static_cast<size_t>(k)];
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), A.rows());
+  for (size_t k = 0; k < order.size(); k += 4) {
+    EXPECT_EQ(order[k] % 4, 0);
+    for (int b = 1; b < 4; ++b) EXPECT_EQ(order[k + b], order[k] + b);
+  }
+  // Not the identity: the grid's natural order is a poor one.
+  std::vector<int> identity(order.size());
+  std::iota(identity.begin(), identity.end(), 0);
+  EXPECT_NE(order, identity);
+}
+
+TEST(NestedDissection, SolvesLikeAmdWithLessFill) {
+  const SpMat A = nicp_like_matrix(60);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, BlockNestedDissection<4>> nd(A);
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> amd(A);
+  ASSERT_EQ(nd.info(), Eigen::Success);
+  ASSERT_EQ(amd.info(), Eigen::Success);
+  const Eigen::MatrixXd x_nd = nd.solve(B), x_amd = amd.solve(B);
+  EXPECT_LT((x_nd - x_amd).norm(), 1e-8 * x_amd.norm());
+  const SpMat full = A.selfadjointView<Eigen::Lower>();
+  EXPECT_LT((full * x_nd - B).norm(), 1e-8 * B.norm());
+  // The factorisation's work: the sum over L's columns of their squared entry counts.
+  auto work = [](const auto& solver) {
+    const auto& L = solver.matrixL().nestedExpression();
+    double w = 0;
+    for (Eigen::Index c = 0; c < L.outerSize(); ++c) {
+      const double count = static_cast<double>(L.outerIndexPtr()[c + 1] - L.outerIndexPtr()[c]);
+      w += count * count;
+    }
+    return w;
+  };
+  std::printf("factorisation work: nested dissection %.3g, AMD %.3g\n", work(nd), work(amd));
+  EXPECT_LT(work(nd), 0.95 * work(amd));  // 0.89 here; on the ICT head template the factorisation takes half the time
+}
+
+TEST(NestedDissection, SmallOrBlockDiagonalMatricesKeepTheirOrder) {
+  SpMat diag(8, 8);
+  diag.setIdentity();
+  EXPECT_EQ(block_nested_dissection(diag, 4), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  SpMat blockdiag(40, 40);
+  blockdiag.setIdentity();
+  const std::vector<int> order = block_nested_dissection(blockdiag, 4);
+  for (int k = 0; k < 40; ++k) EXPECT_EQ(order[k], k);
+}
+
+TEST(NestedDissection, ASizeThatIsNoMultipleOfTheBlockThrows) {
+  SpMat A(10, 10);
+  A.setIdentity();
+  EXPECT_THROW(block_nested_dissection(A, 4), Error);
+  EXPECT_THROW(block_nested_dissection(SpMat(8, 4), 4), Error);
+}

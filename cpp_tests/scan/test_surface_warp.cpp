@@ -1,0 +1,50 @@
+// Biharmonic surface warps: what touches only in space moves apart.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hyojo/error.hpp"
+#include "hyojo/scan/surface_warp.hpp"
+
+#include "synthetic_surfaces.hpp"
+
+using namespace hyojo;
+using namespace hyojo::registration;
+using namespace hyojo::test_data;
+
+TEST(SurfaceWarp, SeparatesWhatTouchesOnlyInSpace) {
+  // A 21 x 21 grid cut along its middle row (two sheets 1e-3 apart, like closed lips): values
+  // pulling the two edges apart must not leak across the cut, and the field fades with decay.
+  Mesh m;
+  const int w = 21, h = 11;
+  std::vector<Eigen::Vector3f> v;
+  for (int sheet = 0; sheet < 2; ++sheet)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        v.emplace_back(static_cast<float>(x), sheet == 0 ? static_cast<float>(y - h + 1) - 1e-3f
+                                                         : static_cast<float>(y), 0.f);
+  m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) m.vertices.row(i) = v[i].transpose();
+  auto id = [&](int sheet, int x, int y) { return sheet * w * h + y * w + x; };
+  for (int sheet = 0; sheet < 2; ++sheet)
+    for (int y = 0; y + 1 < h; ++y)
+      for (int x = 0; x + 1 < w; ++x) {
+        for (int i : {id(sheet, x, y), id(sheet, x + 1, y), id(sheet, x + 1, y + 1), id(sheet, x, y + 1)})
+          m.face_indices.push_back(i);
+        m.face_offsets.push_back(static_cast<int>(m.face_indices.size()));
+      }
+  const int lower_edge = id(0, 10, h - 1), upper_edge = id(1, 10, 0);
+  RowMatrixXd values(2, 3);
+  values << 0, -2, 0, 0, 3, 0;
+  const RowMatrixXd f = biharmonic_interpolate(m, m.vertex_count(), {lower_edge, upper_edge}, values);
+  EXPECT_NEAR(f(lower_edge, 1), -2.0, 1e-3);
+  EXPECT_NEAR(f(upper_edge, 1), 3.0, 1e-3);
+  EXPECT_LT(f(id(0, 11, h - 1), 1), -1.5);  // the neighbour on its own sheet follows
+  EXPECT_GT(f(id(1, 11, 0), 1), 2.5);
+  const RowMatrixXd faded = biharmonic_interpolate(m, m.vertex_count(), {lower_edge, upper_edge}, values, 3.0);
+  EXPECT_NEAR(faded(upper_edge, 1), 3.0, 1e-2);
+  EXPECT_LT(std::abs(faded(id(1, 10, h - 1), 1)), 0.05);  // ten edges away
+  EXPECT_GT(std::abs(f(id(1, 10, h - 1), 1)), 1.0);      // without decay it does not fade
+  EXPECT_THROW(biharmonic_interpolate(m, m.vertex_count(), {m.vertex_count()}, values.topRows(1)), Error);
+}

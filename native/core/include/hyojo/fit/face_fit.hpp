@@ -1,0 +1,29 @@
+// Face fit: binding an artist's own mesh onto the template fitted to it, so per-vertex values
+// (expression displacements) on the template carry over to the artist's vertices.
+#pragma once
+#include <vector>
+
+#include "hyojo/mesh/mesh.hpp"
+
+namespace hyojo {
+
+struct SurfaceBinding {
+  RowMatrixXi vertices;      // T x 3 source vertex indices of the closest triangle
+  RowMatrixX3f weights;      // T x 3 barycentric weights of the closest point
+  Eigen::VectorXf distance;  // T: distance from the target vertex to that point
+};
+
+// For every row of `targets`, the closest point on the polygons of `source` (fanned into triangles).
+// With `target_normals` (T x 3, or 0 rows), triangles facing more than 60 degrees away from a
+// target's normal are passed over while a compatible one is near, so a lower-lip vertex binds
+// to the lower lip even where the closed lips touch.
+SurfaceBinding bind_to_surface(const Eigen::Ref<const RowMatrixX3f>& source_vertices,
+                               const std::vector<int>& face_offsets, const std::vector<int>& face_indices,
+                               const Eigen::Ref<const RowMatrixX3f>& targets,
+                               const Eigen::Ref<const RowMatrixX3f>& target_normals = RowMatrixX3f(0, 3));
+
+// out(t) = falloff(t) * sum_b weights(t, b) * values(vertices(t, b)): values on the source -> targets.
+void apply_binding(const SurfaceBinding& binding, const Eigen::Ref<const Eigen::VectorXf>& falloff,
+                   const Eigen::Ref<const RowMatrixX3f>& values, Eigen::Ref<RowMatrixX3f> out);
+
+}  // namespace hyojo
