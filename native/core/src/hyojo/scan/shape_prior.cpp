@@ -161,8 +161,9 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
   for (int it = 0; it < opt.iterations; ++it) {
     const RowMatrixXd X = posed_shape(prior, fit);
     const double max_d = std::max(opt.max_distance_end_mm, opt.max_distance_start_mm * std::pow(0.75, it)) * unit;
-    const Linearisation at{X, X.topRows(data_n).colwise().mean(), fit.pose.R * fit.pose.s,
-                           mm_per_unit / kMillimetresPerCentimetre};
+    const Eigen::RowVector3d centre = X.topRows(data_n).colwise().mean();
+    const Eigen::Matrix3d R = fit.pose.R * fit.pose.s;  // modes move with the pose
+    const Linearisation at{X, centre, R, mm_per_unit / kMillimetresPerCentimetre};
     PriorEquations e = data_equations(prior, at, vertex_normals(X, ttris), scan, data_n, max_d, cos_max);
     fit.matched = e.matched;
     add_landmark_equations(e, prior, at, landmark_vertices, landmark_targets, opt.landmark_weight);
