@@ -1,7 +1,8 @@
-// Mesh IO bindings: read_mesh returns numpy arrays that own the parsed data.
+// Mesh bindings: read_mesh returns numpy arrays that own the parsed data; write_mesh; vertex normals.
 #include <pybind11/stl.h>
 
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/triangle_surface.hpp"
 #include "numpy_bridge.hpp"
 
 namespace py = pybind11;
@@ -52,4 +53,20 @@ void bind_mesh(py::module_& m) {
       py::arg("path"), py::arg("vertices"), py::arg("face_offsets"), py::arg("face_indices"),
       py::arg("colors") = py::none(), py::arg("binary") = true,
       "Write OBJ or PLY (by extension) atomically.");
+
+  m.def(
+      "vertex_normals",
+      [](const CArray<float>& vertices, const CArray<int>& face_offsets, const CArray<int>& face_indices) {
+        Mesh mesh;
+        mesh.vertices = view_rows(vertices, 3, "vertices");
+        mesh.face_offsets.assign(face_offsets.data(), face_offsets.data() + face_offsets.size());
+        mesh.face_indices.assign(face_indices.data(), face_indices.data() + face_indices.size());
+        const RowMatrixXd V = mesh.vertices.cast<double>();
+        RowMatrixXf normals = vertex_normals(V, triangles_of(mesh, mesh.vertex_count(), "mesh")).cast<float>();
+        const py::ssize_t n = normals.rows();
+        return to_numpy(std::move(normals), {n, 3});
+      },
+      py::arg("vertices"), py::arg("face_offsets"), py::arg("face_indices"),
+      "Area-weighted vertex normals (V,3) float32 of a polygon mesh (polygons fanned into triangles; zero on "
+      "vertices of no face).");
 }

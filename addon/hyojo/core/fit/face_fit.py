@@ -67,21 +67,9 @@ def similarity_fit(source, target, weights=None):
 
 
 def vertex_normals(vertices, face_offsets, face_indices):
-    """Area-weighted vertex normals (N, 3) of a polygon mesh (polygons fanned into triangles)."""
-    offsets = np.asarray(face_offsets, np.int64)
-    indices = np.asarray(face_indices, np.int64)
-    counts = np.diff(offsets)
-    first = np.repeat(offsets[:-1], np.maximum(counts - 2, 0))
-    k = np.arange(len(first)) - np.repeat(np.cumsum(np.maximum(counts - 2, 0)) - np.maximum(counts - 2, 0),
-                                          np.maximum(counts - 2, 0))
-    a, b, c = indices[first], indices[first + k + 1], indices[first + k + 2]
-    v = np.asarray(vertices, np.float64)
-    n = np.cross(v[b] - v[a], v[c] - v[a])
-    out = np.zeros_like(v)
-    for corner in (a, b, c):
-        np.add.at(out, corner, n)
-    length = np.linalg.norm(out, axis=1, keepdims=True)
-    return (out / np.where(length > 0, length, 1.0)).astype(np.float32)
+    """Area-weighted vertex normals (N, 3) float32 of a polygon mesh (polygons fanned into triangles)."""
+    return native_call(native.load().vertex_normals, np.asarray(vertices, np.float32).reshape(-1, 3),
+                       np.asarray(face_offsets, np.int32), np.asarray(face_indices, np.int32))
 
 
 def snapped_frame(s, r):
@@ -141,7 +129,8 @@ def bind_face(model, vertices, face_offsets=None, face_indices=None, landmarks: 
         model.template_vertices, model.faces[0], model.faces[1], names,
         _landmark_array(template_landmarks, names, "the model's template"),
         vertices * to_model, np.asarray(face_offsets, np.int32), np.asarray(face_indices, np.int32), None,
-        names, face_points, template_units="cm", scan_units="cm", progress=progress)
+        names, face_points, native.load().RegistrationOptions(template_units="cm", scan_units="cm"),
+        progress=progress)
     fitted = result["vertices"] / to_model
     matched = np.asarray(result["matched"], bool)
     s, r, _ = similarity_fit(model.template_vertices[matched] if matched.any() else model.template_vertices,
