@@ -13,7 +13,8 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ..errors import HyojoError
+from ... import native
+from ..errors import HyojoError, native_call
 from ..expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from ..meshio import Mesh, read_mesh
 
@@ -66,17 +67,11 @@ class Database:
 
 
 def read_landmarks_json(path):
-    """{"units": .., "points": {name: [x, y, z]}} -> (points dict, units)."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-        points = {str(k): [float(c) for c in v] for k, v in data["points"].items()}
-    except (OSError, ValueError, KeyError, TypeError) as error:
-        raise HyojoError("%s: not a landmarks file (%s)" % (path, error)) from None
-    for name, p in points.items():
-        if len(p) != 3 or not np.all(np.isfinite(p)):
-            raise HyojoError("%s: landmark %r needs three finite coordinates" % (path, name))
-    return points, data.get("units")
+    """A landmarks file (JSON {"units": .., "points": {name: [x, y, z]}}, MeshLab .pp or name,x,y,z CSV)
+    -> (points dict, the units it declares or None). Parsed natively (_native.read_landmarks)."""
+    data = native_call(native.load().read_landmarks, os.fspath(path))
+    points = {name: [float(c) for c in p] for name, p in zip(data["names"], data["points"])}
+    return points, data["units"] if data["units_declared"] else None
 
 
 def write_landmarks_json(path, points, units=None):
