@@ -51,12 +51,14 @@ def main():
         tracked_seconds = time.perf_counter() - t
     v, f = scan.vertices.astype(np.float64), scan.face_indices.reshape(-1, 3)
 
-    def seconds_to_register(v, f, **options):
+    def seconds_to_register(v, f, nested_dissection=True):
         offsets = np.arange(0, 3 * len(f) + 1, 3, dtype=np.int32)
+        options = native.load().RegistrationOptions(template_units=tunits, scan_units=units)
+        options.nicp.nested_dissection = nested_dissection
         t = time.perf_counter()
         native.load().register_scan(template.vertices, template.face_offsets, template.face_indices, tnames, tpoints,
                                     v.astype(np.float32), offsets, f.astype(np.int32).ravel(), None, names, points,
-                                    template_units=tunits, scan_units=units, **options)
+                                    options)
         return time.perf_counter() - t
 
     n1, t1 = len(v), seconds_to_register(v, f)

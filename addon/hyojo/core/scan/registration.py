@@ -24,6 +24,31 @@ def read_landmarks(path):
     return list(data["names"]), np.asarray(data["points"], np.float32), data["units"]
 
 
+# register_files keywords that are arrays: register_scan takes them beside its options.
+ARRAY_OPTIONS = ("initial_vertices", "shape_prior_mean", "shape_prior_modes", "expression_modes")
+# Flat keywords for fields of the nested option groups.
+_GROUPED_OPTIONS = {"shape_prior_weight": ("shape_prior_options", "prior_weight"),
+                    "shape_prior_landmark_weight": ("shape_prior_options", "landmark_weight"),
+                    "expression_prior_weight": ("expression_prior_options", "prior_weight")}
+
+
+def registration_options(**settings):
+    """The native RegistrationOptions from flat keywords: its own fields (threads, surface_warp, ...),
+    those of its ICP (stiffness, nested_dissection, ...) and the prior weights above."""
+    options = native.load().RegistrationOptions()
+    for key, value in settings.items():
+        if key in _GROUPED_OPTIONS:
+            group, field = _GROUPED_OPTIONS[key]
+            setattr(getattr(options, group), field, value)
+        elif hasattr(options, key):
+            setattr(options, key, value)
+        elif hasattr(options.nicp, key):
+            setattr(options.nicp, key, value)
+        else:
+            raise HyojoError("registration: there is no option %r" % key)
+    return options
+
+
 def _similarity_apply(sim, points):
     r, t, s = np.asarray(sim["R"], float), np.asarray(sim["t"], float), float(sim["s"])
     return (s * np.asarray(points, float) @ r.T + t).astype(np.float32)
@@ -45,11 +70,12 @@ def register_files(template, template_landmarks, scan_path, landmarks_path=None,
     tnames, tpoints, tunits = template_landmarks
     if shape_prior is not None and "initial_vertices" not in options:
         options.update(shape_prior.native_options())
+    arrays = {key: options.pop(key) for key in ARRAY_OPTIONS if key in options}
     try:
+        settings = registration_options(template_units=tunits or "", scan_units=units or "", **options)
         return native_call(native.load().register_scan, template.vertices, template.face_offsets,
                            template.face_indices, tnames, tpoints, scan.vertices, scan.face_offsets,
-                           scan.face_indices, scan.colors, names, points, template_units=tunits or "",
-                           scan_units=units or "", progress=progress, **options)
+                           scan.face_indices, scan.colors, names, points, settings, progress=progress, **arrays)
     except HyojoError as error:
         raise HyojoError("%s: %s" % (scan_path, error)) from None
 
