@@ -42,6 +42,53 @@ py::dict transfer_info(const TransferVector& t) {
   return d;
 }
 
+Model build_from_arrays(const CArray<float>& expression_vertices, const CArray<float>& neutral_vertices,
+                        std::vector<int> subject_of, std::vector<int> expression_of,
+                        std::vector<std::string> subject_names, const std::string& method, int components,
+                        double variance, double C, double gamma, double delta, int folds,
+                        std::function<void(double, const std::string&)> progress) {
+  const Eigen::Index dims = neutral_vertices.ndim() >= 2 ? neutral_vertices.size() / neutral_vertices.shape(0) : 0;
+  auto expressions = view_rows(expression_vertices, dims, "expression_vertices");
+  auto neutrals = view_rows(neutral_vertices, dims, "neutral_vertices");
+  BuildOptions options;
+  options.pca.components = components;
+  options.pca.variance = variance;
+  options.transfer.method = transfer_method_from_name(method);
+  options.transfer.C = C;
+  options.transfer.gamma = gamma;
+  options.transfer.delta = delta;
+  options.transfer.folds = folds;
+  if (progress)
+    options.progress = [progress](double f, const std::string& what) {
+      py::gil_scoped_acquire acquire;
+      progress(f, what);
+    };
+  TrainingSet data{expressions, neutrals, std::move(subject_of), std::move(expression_of),
+                   std::move(subject_names)};
+  py::gil_scoped_release release;
+  return build_model(data, options);
+}
+
+// The template's faces and landmarks, stored in the model for face fit.
+void set_template(Model& self, const CArray<int>& face_offsets, const CArray<int>& face_indices,
+                  std::vector<std::string> landmark_names, const CArray<float>& landmark_positions) {
+  std::vector<int> offsets(face_offsets.data(), face_offsets.data() + face_offsets.size());
+  std::vector<int> indices(face_indices.data(), face_indices.data() + face_indices.size());
+  if (offsets.empty()) offsets = {0};
+  if (offsets.front() != 0 || offsets.back() != static_cast<int>(indices.size()))
+    throw Error("template: face_offsets do not match face_indices");
+  for (int i : indices)
+    if (i < 0 || i >= self.vertex_count) throw Error("template: a face index is out of range");
+  RowMatrixX3f positions = landmark_names.empty() ? RowMatrixX3f(0, 3)
+                                                  : RowMatrixX3f(view_rows(landmark_positions, 3, "landmarks"));
+  if (positions.rows() != static_cast<Eigen::Index>(landmark_names.size()))
+    throw Error("template: one landmark position per name is needed");
+  self.face_offsets = std::move(offsets);
+  self.face_indices = std::move(indices);
+  self.landmark_names = std::move(landmark_names);
+  self.landmark_positions = positions;
+}
+
 }  // namespace
 
 void bind_model(py::module_& m) {
@@ -49,34 +96,7 @@ void bind_model(py::module_& m) {
   m.attr("model_format_version") = kModelFormatVersion;
 
   py::class_<Model>(m, "Model")
-      .def_static(
-          "build",
-          [](const CArray<float>& expression_vertices, const CArray<float>& neutral_vertices,
-             std::vector<int> subject_of, std::vector<int> expression_of, std::vector<std::string> subject_names,
-             const std::string& method, int components, double variance, double C, double gamma, double delta,
-             int folds, std::function<void(double, const std::string&)> progress) {
-            const Eigen::Index dims = neutral_vertices.ndim() >= 2 ? neutral_vertices.size() / neutral_vertices.shape(0) : 0;
-            auto expressions = view_rows(expression_vertices, dims, "expression_vertices");
-            auto neutrals = view_rows(neutral_vertices, dims, "neutral_vertices");
-            BuildOptions options;
-            options.pca.components = components;
-            options.pca.variance = variance;
-            options.transfer.method = transfer_method_from_name(method);
-            options.transfer.C = C;
-            options.transfer.gamma = gamma;
-            options.transfer.delta = delta;
-            options.transfer.folds = folds;
-            if (progress)
-              options.progress = [progress](double f, const std::string& what) {
-                py::gil_scoped_acquire acquire;
-                progress(f, what);
-              };
-            TrainingSet data{expressions, neutrals, std::move(subject_of), std::move(expression_of),
-                             std::move(subject_names)};
-            py::gil_scoped_release release;
-            return build_model(data, options);
-          },
-          py::arg("expression_vertices"), py::arg("neutral_vertices"), py::arg("subject_of"),
+      .def_static("build", &build_from_arrays, py::arg("expression_vertices"), py::arg("neutral_vertices"), py::arg("subject_of"),
           py::arg("expression_of"), py::arg("subject_names"), py::arg("method") = "rbf",
           py::arg("components") = 0, py::arg("variance") = 0.98, py::arg("C") = 0.0, py::arg("gamma") = 0.0,
           py::arg("delta") = 0.0, py::arg("folds") = 5, py::arg("progress") = nullptr)
@@ -163,23 +183,7 @@ void bind_model(py::module_& m) {
             RowMatrixXd out = f;
             const py::ssize_t n = out.rows(), k = out.cols();
             return to_numpy(std::move(out), {n, k}); }, py::arg("displacements"))
-      .def("set_template", [](Model& self, const CArray<int>& face_offsets, const CArray<int>& face_indices,
-                              std::vector<std::string> landmark_names, const CArray<float>& landmark_positions) {
-            std::vector<int> offsets(face_offsets.data(), face_offsets.data() + face_offsets.size());
-            std::vector<int> indices(face_indices.data(), face_indices.data() + face_indices.size());
-            if (offsets.empty()) offsets = {0};
-            if (offsets.front() != 0 || offsets.back() != static_cast<int>(indices.size()))
-              throw Error("template: face_offsets do not match face_indices");
-            for (int i : indices)
-              if (i < 0 || i >= self.vertex_count) throw Error("template: a face index is out of range");
-            RowMatrixX3f positions = landmark_names.empty() ? RowMatrixX3f(0, 3)
-                                                            : RowMatrixX3f(view_rows(landmark_positions, 3, "landmarks"));
-            if (positions.rows() != static_cast<Eigen::Index>(landmark_names.size()))
-              throw Error("template: one landmark position per name is needed");
-            self.face_offsets = std::move(offsets);
-            self.face_indices = std::move(indices);
-            self.landmark_names = std::move(landmark_names);
-            self.landmark_positions = positions; },
+      .def("set_template", &set_template,
            py::arg("face_offsets"), py::arg("face_indices"), py::arg("landmark_names"), py::arg("landmark_positions"))
       .def_property_readonly("face_offsets", [](const Model& self) { return vector_to_numpy(self.face_offsets); })
       .def_property_readonly("face_indices", [](const Model& self) { return vector_to_numpy(self.face_indices); })
