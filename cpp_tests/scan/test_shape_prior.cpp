@@ -5,36 +5,16 @@
 
 #include "hyojo/error.hpp"
 #include "hyojo/scan/shape_prior.hpp"
+#include "synthetic_surfaces.hpp"
 
 using namespace hyojo;
 using namespace hyojo::registration;
+using namespace hyojo::test_data;
 
 namespace {
 
-// A UV sphere of radius `r` (cm) with quads and triangle caps.
-Mesh sphere(int rings, int segments, double r) {
-  Mesh m;
-  m.vertices.resize(2 + (rings - 1) * segments, 3);
-  m.vertices.row(0) << 0.f, static_cast<float>(r), 0.f;
-  for (int i = 1; i < rings; ++i)
-    for (int s = 0; s < segments; ++s) {
-      const double th = M_PI * i / rings, ph = 2 * M_PI * s / segments;
-      m.vertices.row(1 + (i - 1) * segments + s) << static_cast<float>(r * std::sin(th) * std::cos(ph)),
-          static_cast<float>(r * std::cos(th)), static_cast<float>(r * std::sin(th) * std::sin(ph));
-    }
-  const int last = static_cast<int>(m.vertices.rows()) - 1;
-  m.vertices.row(last) << 0.f, static_cast<float>(-r), 0.f;
-  auto id = [&](int i, int s) { return 1 + (i - 1) * segments + (s % segments); };
-  auto add = [&](std::initializer_list<int> f) {
-    for (int v : f) m.face_indices.push_back(v);
-    m.face_offsets.push_back(static_cast<int>(m.face_indices.size()));
-  };
-  for (int s = 0; s < segments; ++s) add({0, id(1, s + 1), id(1, s)});
-  for (int i = 1; i + 1 < rings; ++i)
-    for (int s = 0; s < segments; ++s) add({id(i, s), id(i, s + 1), id(i + 1, s + 1), id(i + 1, s)});
-  for (int s = 0; s < segments; ++s) add({last, id(rings - 1, s), id(rings - 1, s + 1)});
-  return m;
-}
+// A sphere of radius `r` (cm).
+Mesh ball(int rings, int segments, double r) { return sphere(rings, segments, Eigen::Vector3d::Constant(r)); }
 
 // Three smooth modes defined at any point: stretch along x, stretch along y, a bump on the front.
 Eigen::Vector3d mode(int k, const Eigen::Vector3d& p) {
@@ -63,7 +43,7 @@ ShapePrior prior_of(const Mesh& m) {
 }
 
 struct Case {
-  Mesh tmpl = sphere(24, 48, 11.0), scan_mesh = sphere(61, 117, 11.0);  // other topology
+  Mesh tmpl = ball(24, 48, 11.0), scan_mesh = ball(61, 117, 11.0);  // other topology
   Eigen::Vector3d w{1.5, -0.8, 1.2};
   Similarity pose;
   RowMatrixXd scan, targets;
@@ -105,8 +85,27 @@ TEST(ShapePrior, ItsWeightPullsTowardsTheMean) {
 TEST(ShapePrior, MismatchedPriorThrows) {
   const Case c;
   ShapePrior p = prior_of(c.tmpl);
-  const Mesh other = sphere(10, 20, 11.0);
+  const Mesh other = ball(10, 20, 11.0);
   EXPECT_THROW(fit_shape_prior(p, other, c.scan, c.scan_mesh, {0}, c.targets.topRows(1), {}, 10.0), Error);
   p.modes.conservativeResize(3, 30);
   EXPECT_THROW(fit_shape_prior(p, c.tmpl, c.scan, c.scan_mesh, c.landmarks, c.targets, {}, 10.0), Error);
+}
+
+TEST(ShapePrior, BlendshapesAreFittedOnTheStartShapeWithItsPose) {
+  // The start shape is the template turned by `pose`; the scan is that shape with the modes of
+  // weights w, which are given as blendshape deltas in the template's frame.
+  const Case c;
+  const ShapePrior modes = prior_of(c.tmpl);
+  const RowMatrixXd start = c.pose.apply_rows(c.tmpl.vertices.cast<double>());
+  ShapePriorOptions o;
+  o.prior_weight = 1e-4;
+  o.iterations = 30;
+  o.max_distance_start_mm = 30;
+  o.max_distance_end_mm = 5;
+  const ShapePriorFit fit = fit_blendshapes(modes.modes, c.pose, start, c.tmpl, c.scan, c.scan_mesh, c.landmarks,
+                                            c.targets, o, 10.0);
+  EXPECT_LT((fit.weights - c.w).cwiseAbs().maxCoeff(), 0.05) << fit.weights.transpose();
+  EXPECT_LT(Eigen::AngleAxisd(fit.pose.R).angle(), 0.1 * M_PI / 180);  // the start shape was posed already
+  const RowMatrixXd truth = c.pose.apply_rows(deformed(c.tmpl.vertices.cast<double>(), c.w));
+  EXPECT_LT((fit.vertices - truth).rowwise().norm().maxCoeff(), 0.03);
 }

@@ -48,3 +48,30 @@ TEST(SurfaceWarp, SeparatesWhatTouchesOnlyInSpace) {
   EXPECT_GT(std::abs(f(id(1, 10, h - 1), 1)), 1.0);      // without decay it does not fade
   EXPECT_THROW(biharmonic_interpolate(m, m.vertex_count(), {m.vertex_count()}, values.topRows(1)), Error);
 }
+
+TEST(SurfaceWarp, GarroteDropsNoiseAndKeepsMotion) {
+  RowMatrixXd offsets(4, 3);
+  offsets << 0.1, 0, 0,  // shorter than the noise: gone
+      0, 0.4, 0,         // twice the noise: 1 - 1/4 of it stays
+      0, 0, 2.0,         // long, but its surface did not move (gate 0)
+      0.3, 0.4, 0;       // 2.5 x the noise, half gated
+  const std::vector<bool> moved = garrote(offsets, 0.2, {1.0, 1.0, 0.0, 0.5});
+  EXPECT_EQ(moved, (std::vector<bool>{false, true, false, true}));
+  EXPECT_EQ(offsets.row(0).norm(), 0.0);
+  EXPECT_NEAR(offsets(1, 1), 0.4 * 0.75, 1e-12);
+  EXPECT_EQ(offsets.row(2).norm(), 0.0);
+  EXPECT_NEAR(offsets.row(3).norm(), 0.5 * (1 - 0.04 / 0.25) * 0.5, 1e-12);
+}
+
+TEST(SurfaceWarp, AddsTheFieldToTheShapeAndItsLandmarks) {
+  const Mesh m = sphere(12, 24);
+  WarpedShape shape{m.vertices.cast<double>(), RowMatrixXd(2, 3)};
+  shape.landmarks << 0, 1, 0, 0, -1, 0;
+  const RowMatrixXd before = shape.vertices;
+  RowMatrixXd offsets(2, 3);
+  offsets << 0.1, 0, 0, 0, 0, -0.2;
+  const std::vector<int> vertices = {0, m.vertex_count() - 1};  // the poles
+  add_surface_warp(m, vertices, offsets, 0.0, shape);
+  EXPECT_LT((shape.vertices.row(0) - before.row(0) - offsets.row(0)).norm(), 1e-3);
+  EXPECT_LT((shape.landmarks.row(1) - Eigen::RowVector3d(0, -1, -0.2)).norm(), 1e-3);
+}

@@ -86,3 +86,14 @@ TEST(ThinPlateSpline, PutsLandmarksOnTargets) {
   flat.col(2).setZero();
   EXPECT_THROW(fit_tps(flat, dst, 0.0, "flat"), Error);
 }
+
+TEST(Similarity, SmallAngleStepTurnsAboutTheCentre) {
+  const Eigen::Vector3d centre(1, 2, 3), w(0.01, -0.02, 0.03), t(0.5, 0, -0.25);
+  const Similarity step = small_angle_step(w, t, centre);
+  EXPECT_LT((step.R - Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()).norm(), 1e-15);
+  EXPECT_LT((step.apply(centre) - (centre + t)).norm(), 1e-14);  // the centre only translates
+  EXPECT_EQ(step.s, 1.0);
+  const Similarity none = small_angle_step(Eigen::Vector3d::Zero(), t, centre);
+  EXPECT_TRUE(none.R.isIdentity());
+  EXPECT_LT((none.t - t).norm(), 1e-15);
+}

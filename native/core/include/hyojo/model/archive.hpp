@@ -43,6 +43,8 @@ class ArchiveReader {
   std::string what_;
 };
 
+// FNV-1a 64 with offset basis 1469598103934665603 (not the published 14695981039346656037): the
+// checksum every model file already carries, so it stays.
 uint64_t fnv1a64(const char* data, size_t size);
 
 }  // namespace hyojo
