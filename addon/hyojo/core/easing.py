@@ -7,7 +7,7 @@ from .errors import HyojoError
 
 def ease_array(t, easing="sigmoid", a=None):
     """Vectorised hyojo::ease: linear, or the paper's sigmoid 1/(1+exp(-a(t-1/2))) rescaled to run
-    exactly from 0 to 1 (native/core/src/easing.cpp; a test keeps the two equal)."""
+    exactly from 0 to 1 (the numpy form of native/core/src/hyojo/model/easing.cpp)."""
     t = np.clip(np.asarray(t, float), 0.0, 1.0)
     if easing == "linear":
         return t

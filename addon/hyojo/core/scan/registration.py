@@ -3,7 +3,7 @@
 `register_files` fits the template to one scan; `register_database` does every scan of a scan
 database (each subject's neutral, then its other scans tracked from it; progress per scan) and returns a Database in template topology, in the
 paper's normalised frame (pupils on x, glabella at the origin, glabella-subnasale on -y), ready
-for build_model. The geometry work is native (native/core/src/registration/).
+for build_model. The geometry work is native (native/core/src/hyojo/scan/).
 """
 import os
 import numpy as np
