@@ -50,17 +50,7 @@ class JsonReader {
 
   void parse(Landmarks& out) {
     ws();
-    expect('{');
-    bool first = true;
-    while (true) {
-      ws();
-      if (peek() == '}') { ++p_; break; }
-      if (!first) { expect(','); ws(); }
-      first = false;
-      const std::string key = string();
-      ws();
-      expect(':');
-      ws();
+    object_members([&](const std::string& key) {
       if (key == "units") {
         out.units = string();
         out.units_declared = true;
@@ -69,7 +59,7 @@ class JsonReader {
       } else {
         skip_value();
       }
-    }
+    });
     ws();
     if (p_ != s_.size()) fail("unexpected text after the top-level object");
   }
@@ -116,19 +106,26 @@ class JsonReader {
     p_ += static_cast<size_t>(end - begin);
     return v;
   }
-  void points(Landmarks& out) {
+  // Reads `{ "key": value, ... }`, calling read_value(key) with the position at each value.
+  template <class ReadValue>
+  void object_members(ReadValue read_value) {
     expect('{');
-    std::vector<float> xyz;
     bool first = true;
     while (true) {
       ws();
       if (peek() == '}') { ++p_; break; }
       if (!first) { expect(','); ws(); }
       first = false;
-      const std::string name = string();
+      const std::string key = string();
       ws();
       expect(':');
       ws();
+      read_value(key);
+    }
+  }
+  void points(Landmarks& out) {
+    std::vector<float> xyz;
+    object_members([&](const std::string& name) {
       expect('[');
       for (int k = 0; k < 3; ++k) {
         ws();
@@ -140,7 +137,7 @@ class JsonReader {
       if (peek() != ']') fail("landmark '" + name + "' must have exactly 3 coordinates");
       ++p_;
       out.names.push_back(name);
-    }
+    });
     out.points.resize(static_cast<Eigen::Index>(out.names.size()), 3);
     for (size_t i = 0; i < xyz.size(); ++i) out.points.data()[i] = xyz[i];
   }
