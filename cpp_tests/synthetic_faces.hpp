@@ -40,4 +40,15 @@ inline SyntheticDb make_synthetic_db(int subjects, int vertices, unsigned seed =
   return db;
 }
 
+// One RBF model of an 8-subject synthetic database, built once for all the tests that read it.
+inline const Model& shared_model() {
+  static const Model model = [] {
+    const auto db = make_synthetic_db(8, 60);
+    BuildOptions options;
+    options.transfer.method = TransferMethod::SvmRbf;
+    return build_model(db.training(), options);
+  }();
+  return model;
+}
+
 }  // namespace hyojo::test_data

@@ -10,23 +10,9 @@
 
 using namespace hyojo;
 
-namespace {
-
-const Model& shared_model() {
-  static const Model model = [] {
-    const auto db = test_data::make_synthetic_db(8, 60);
-    BuildOptions options;
-    options.transfer.method = TransferMethod::SvmRbf;
-    return build_model(db.training(), options);
-  }();
-  return model;
-}
-
-}  // namespace
-
 TEST(Model, GeneratesEachExpressionNearItsPatternAndClassifiesIt) {
   const auto db = test_data::make_synthetic_db(8, 60);
-  const Model& m = shared_model();
+  const Model& m = test_data::shared_model();
   ASSERT_EQ(m.expressions.size(), 7u);
   for (int e = 0; e < 7; ++e) {
     const Eigen::VectorXf d = m.target_displacement(m.expressions[e], 0.0);
@@ -42,7 +28,7 @@ TEST(Model, GeneratesEachExpressionNearItsPatternAndClassifiesIt) {
 }
 
 TEST(Model, SequenceStartsAtNeutralAndEndsAtTarget) {
-  const Model& m = shared_model();
+  const Model& m = test_data::shared_model();
   const Eigen::VectorXf neutral = Eigen::VectorXf::LinSpaced(3 * m.vertex_count, -5.f, 5.f);
   const RowMatrixXf frames = m.sequence(neutral, "a", 1.5, 10, Easing::Sigmoid, 10.0);
   ASSERT_EQ(frames.rows(), 11);

@@ -13,16 +13,6 @@ using namespace hyojo;
 
 namespace {
 
-const Model& shared_model() {
-  static const Model model = [] {
-    const auto db = test_data::make_synthetic_db(8, 60);
-    BuildOptions options;
-    options.transfer.method = TransferMethod::SvmRbf;
-    return build_model(db.training(), options);
-  }();
-  return model;
-}
-
 std::string read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -44,7 +34,7 @@ std::string error_of(const std::string& bytes) {
 }  // namespace
 
 TEST(ModelFile, RoundTripKeepsEverything) {
-  const Model& m = shared_model();
+  const Model& m = test_data::shared_model();
   const std::string path = temp_path("roundtrip.hyojo");
   save_model(path, m);
   const Model back = load_model(path);
@@ -61,7 +51,7 @@ TEST(ModelFile, RoundTripKeepsEverything) {
 
 TEST(ModelFile, RejectsDamagedTruncatedAndFutureFiles) {
   const std::string path = temp_path("damaged.hyojo");
-  save_model(path, shared_model());
+  save_model(path, test_data::shared_model());
   const std::string good = read_all(path);
   std::remove(path.c_str());
   ASSERT_EQ(error_of(good), "");
