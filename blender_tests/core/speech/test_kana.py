@@ -4,7 +4,7 @@ import shutil
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.speech.kana import read_text, romaji_to_katakana, to_katakana
+from hyojo.core.speech.kana import Options, read_text, romaji_to_katakana, to_katakana
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 
@@ -54,7 +54,7 @@ def test_kana_never_needs_mecab():
 
 
 def test_missing_mecab_says_what_to_install():
-    with pytest.raises(HyojoError, match="mecab-ipadic-utf8"):
+    with pytest.raises(HyojoError, match="unidic-mecab"):
         read_text("大学", mecab="/nonexistent/mecab")
 
 
@@ -68,24 +68,30 @@ def fake_mecab(tmp_path, script):
 
 def test_mecab_without_dictionary_says_what_to_install(tmp_path):
     mecab = fake_mecab(tmp_path, "echo 'param.cpp(69) [ifs] no such file or directory: /usr/local/etc/mecabrc' >&2")
-    with pytest.raises(HyojoError, match=r"mecabrc.*mecab-ipadic-utf8"):
+    with pytest.raises(HyojoError, match=r"mecabrc.*unidic-mecab"):
         read_text("大学", mecab=mecab)
 
 
 def test_word_without_reading_is_named(tmp_path):
+    # every dictionary this fake MeCab stands for knows no reading, so KANJIDIC reads 大学 kanji by kanji
     mecab = fake_mecab(tmp_path, "cat >/dev/null\nprintf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'")
-    with pytest.raises(HyojoError, match=r"no reading for '大学' at position 2 of 'ア、大学'"):
-        read_text("ア、大学", mecab=mecab)
+    with pytest.raises(HyojoError, match=r"'大学' at position 2: in no dictionary.* \(of 'ア、大学'\)"):
+        read_text("ア、大学", mecab=mecab, options=Options(strict=True))
+    r = read_text("ア、大学", mecab=mecab)
+    assert r.kana == "ア、ダイガク" and [(w.word, w.start, w.end) for w in r.warnings] == [("大学", 2, 4)]
+    assert "KANJIDIC" in r.warnings[0].message
 
 
 @needs_mecab
-@pytest.mark.parametrize("text, kana", [
-    ("大学", "ダイガク"), ("法政", "ホウセイ"), ("映像", "エイゾウ"),
-    # particles are read as said: は -> ワ, へ -> エ; okurigana give MeCab its context
-    ("東京へ行った", "トウキョウエイッタ"), ("今日は", "キョウワ"),
+@pytest.mark.parametrize("text, spelled, said", [
+    ("大学", "ダイガク", "ダイガク"), ("法政", "ホウセイ", "ホーセー"), ("映像", "エイゾウ", "エーゾー"),
+    # particles are read as said in both modes: は -> ワ, へ -> エ, を -> オ; okurigana give MeCab its context
+    ("東京へ行った", "トウキョウエイッタ", "トーキョーエイッタ"), ("今日は", "キョウワ", "キョーワ"),
+    ("映画を観光", "エイガオカンコウ", "エーガオカンコー"), ("クリスは来た", "クリスワキタ", "クリスワキタ"),
 ])
-def test_mecab_readings(text, kana):
-    assert read_text(text).kana == kana
+def test_mecab_readings(text, spelled, said):
+    assert read_text(text, options=Options(spelling=True)).kana == spelled
+    assert read_text(text).kana == said
 
 
 @needs_mecab
@@ -94,11 +100,25 @@ def test_mecab_spans_point_at_words():
     assert r.kana == "ダイガクエ、キネクトシャ"
     assert r.spans[:4] == [(0, 2)] * 4          # a kanji word: all its kana share its span
     assert r.spans[4] == (2, 3)                 # へ read as エ keeps its own character
-    assert r.spans[6:10] == [(4, 5), (5, 6), (6, 7), (7, 8)]  # a word MeCab does not know, kept as kana
+    assert r.spans[6:10] == [(4, 5), (5, 6), (6, 7), (7, 8)]  # katakana keep one span per character
     assert r.spans[10:] == [(8, 9), (8, 9)]
 
 
 @needs_mecab
 def test_unreadable_word_is_named():
-    with pytest.raises(HyojoError, match="write that word in kana"):
-        read_text("\U00020bb7ヱ")  # 𠮷: a kanji IPAdic has no reading for
+    with pytest.raises(HyojoError, match="'\U00020bb7' at position 0: .*write that word in kana"):
+        read_text("\U00020bb7ヱ", options=Options(strict=True))  # 𠮷: a kanji no dictionary reads
+    r = read_text("\U00020bb7ヱ")
+    assert r.kana == " ヱ" and r.warnings[0].word == "\U00020bb7" and "skipped as a pause" in r.warnings[0].message
+
+
+@needs_mecab
+@pytest.mark.parametrize("text, kana, word", [
+    ("仔馬を", "コウマオ", None),                      # UniDic knows it; IPAdic did not
+    ("去々年", "キョキョネン", "去々"),                  # 々 repeats the kanji before it
+])
+def test_fallbacks_never_refuse(text, kana, word):
+    r = read_text(text)
+    if kana is not None:
+        assert r.kana == kana
+    assert [w.word for w in r.warnings][:1] == ([word] if word else [w.word for w in r.warnings][:1])

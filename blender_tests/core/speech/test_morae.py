@@ -31,11 +31,26 @@ def summary(text, **kw):
 @needs_mecab
 @pytest.mark.parametrize("word, reading, vowel_list, closed", PAPER_WORDS)
 def test_paper_words(word, reading, vowel_list, closed):
-    morae = text_to_morae(word)
+    # the paper spells its words as kana write them: --spelling
+    morae = text_to_morae(word, spelling=True)
     assert "".join(m.text for m in morae) == reading
     assert " ".join(vowels(morae)) == vowel_list
     assert [m.text for m in morae if m.bilabial_closure] == closed
     assert all(m.source_span[1] <= len(word) for m in morae)
+
+
+SAID = {"映像": ("エーゾー", "e e o o"), "法政": ("ホーセー", "o o e e")}
+
+
+@needs_mecab
+@pytest.mark.parametrize("word, reading, vowel_list, closed", PAPER_WORDS)
+def test_paper_words_as_said(word, reading, vowel_list, closed):
+    # by default the long vowels of 映像 and 法政 are held as one vowel, as speakers say them
+    reading, vowel_list = SAID.get(word, (reading, vowel_list))
+    morae = text_to_morae(word)
+    assert "".join(m.text for m in morae) == reading
+    assert " ".join(vowels(morae)) == vowel_list
+    assert [m.text for m in morae if m.bilabial_closure] == closed
 
 
 @pytest.mark.parametrize("word, reading, vowel_list, closed", [w for w in PAPER_WORDS if w[0] == w[1]])
@@ -126,13 +141,25 @@ def test_brackets_are_silent():
 
 @pytest.mark.parametrize("text, message", [
     ("アメ☆リカ", r"unknown character '☆' at position 2 of 'アメ☆リカ'"),
-    ("あ1", r"unknown digit '1' at position 1 .*kana"),
     ("ーア", r"long vowel mark 'ー' at position 0 .*follows no vowel"),
     ("kq", r"romaji 'kq' at position 0"),
 ])
 def test_unknown_characters(text, message):
     with pytest.raises(HyojoError, match=message):
-        text_to_morae(text, mecab="/nonexistent/mecab")
+        text_to_morae(text, mecab="/nonexistent/mecab", strict=True)
+
+
+def test_unknown_characters_become_pauses_with_a_warning():
+    warnings = []
+    morae = text_to_morae("アメ☆リカ", mecab="/nonexistent/mecab", warnings=warnings)
+    assert [m.text for m in morae] == ["ア", "メ", " ", "リ", "カ"]
+    assert [(w.word, w.start) for w in warnings] == [("☆", 2)] and "skipped as a pause" in warnings[0].message
+
+
+def test_katakana_dot_is_no_pause():
+    # ・ inside a name: ン still closes the lips before ペ
+    morae = text_to_morae("アイリーン・ペパーバーグ")
+    assert [m.text for m in morae if m.bilabial_closure] == ["ン", "ペ", "パ", "バ"]
 
 
 def test_segment_plain_kana():
@@ -148,8 +175,9 @@ def test_kana_for():
 
 @needs_mecab
 def test_mixed_sentence():
+    assert "".join(m.text for m in text_to_morae("今日は、大学へ行った。", spelling=True)) == "キョウワ、ダイガクエイッタ"
     morae = text_to_morae("今日は、大学へ行った。")
-    assert "".join(m.text for m in morae) == "キョウワ、ダイガクエイッタ"
+    assert "".join(m.text for m in morae) == "キョーワ、ダイガクエイッタ"
     assert [m.kind for m in morae].count("pause") == 1
     # the first four morae come from 今日 (0, 2), ワ from は (2, 3)
     assert [m.source_span for m in morae[:3]] == [(0, 2), (0, 2), (2, 3)]
@@ -211,7 +239,7 @@ def test_words(text, vowels, closures):
     assert sum(m.bilabial_closure for m in morae) == closures, (text, [(m.text, m.bilabial_closure) for m in morae])
 
 
-@pytest.mark.parametrize("text, where", [("か☃き", "☃"), ("abc1", "1"), ("qx", "q")])
+@pytest.mark.parametrize("text, where", [("か☃き", "☃"), ("abc", "'abc' at position 0"), ("qx", "q")])
 def test_bad_characters_are_named(text, where):
     with pytest.raises(HyojoError, match=where):
-        text_to_morae(text)
+        text_to_morae(text, strict=True)

@@ -5,21 +5,20 @@ Every katakana character that comes out remembers which characters of the input 
 character this module does not read are passed through unchanged; ``morae.segment`` decides
 what they mean (a pause, or an error that names the character and its position).
 
-MeCab is only started when the text holds kanji; kana and romaji are read here in Python.
+MeCab is only started when the text holds kanji; kana and romaji are read here in Python, as
+written: the user chose that spelling. Kanji are read as said (the dictionary's pronunciation:
+映像 エーゾー, the particle は ワ) unless ``spelling`` asks for the kana as written (エイゾウ).
+Numbers, capital letters and symbols are read aloud (numbers.py). A word no dictionary knows
+falls back to another dictionary, then to per-kanji readings, then to a pause, each time with a
+warning naming the word and its position; ``strict`` makes those warnings errors.
 """
-import subprocess
 import unicodedata
 from dataclasses import dataclass, field
 from typing import List, Tuple
 
 from ..errors import HyojoError
-
-MECAB = "mecab"
-# A whole script's kanji are read in one MeCab call, which takes well under a second; a minute
-# means the program hangs (waiting on a dictionary prompt, say), not that the text is long.
-MECAB_TIMEOUT_SECONDS = 60
-INSTALL_MECAB = ("install the Debian packages `mecab` and `mecab-ipadic-utf8` "
-                 "(sudo apt-get install mecab mecab-ipadic-utf8), or write the text in kana")
+from . import dictionary as dictionaries
+from . import numbers
 
 VOWELS = "aiueo"
 VOWEL_KANA = {"a": "ア", "i": "イ", "u": "ウ", "e": "エ", "o": "オ"}
@@ -61,10 +60,26 @@ LONGEST_SYLLABLE = max(len(k) for k in SYLLABLES)
 
 
 @dataclass
+class ReadingWarning:
+    """A word read by a fallback (or skipped): what, where in the text, and how it was read."""
+    word: str
+    start: int
+    end: int
+    message: str
+
+    def __str__(self):
+        return "%r at position %d: %s" % (self.word, self.start, self.message)
+
+    def to_dict(self):
+        return {"word": self.word, "start": self.start, "end": self.end, "message": self.message}
+
+
+@dataclass
 class Reading:
     """Katakana (plus pass-through characters) and, per character, the (start, end) it came from."""
     kana: str = ""
     spans: List[Tuple[int, int]] = field(default_factory=list)
+    warnings: List[ReadingWarning] = field(default_factory=list)
 
     def add(self, kana, start, end):
         self.kana += kana
@@ -116,7 +131,7 @@ def _normalize(text):
 
 def romaji_to_katakana(text):
     """Romaji (Hepburn or kunrei, any case) -> katakana; non-romaji characters are passed through."""
-    return read_text(text).kana
+    return read_text(text, options=Options(strict=True)).kana
 
 
 def _read_romaji(run, spans, out, whole):
@@ -176,89 +191,50 @@ def _read_romaji(run, spans, out, whole):
 
 
 def _merge_reading(reading, pronunciation):
-    """MeCab's kana reading, but its pronunciation where that differs by more than long marks:
-    映像 エイゾウ/エイゾー stays エイゾウ (vowels e i o u, as the kana are written), while the
-    particles は/へ/を are pronounced ワ/エ/オ."""
+    """Spelling mode: the kana as written, but the pronunciation where that differs by more than
+    long marks: 映像 エイゾウ/エイゾー stays エイゾウ (vowels e i o u, as the kana are written),
+    while the particles は/へ/を are pronounced ワ/エ/オ."""
     if not pronunciation or len(pronunciation) != len(reading):
         return reading or pronunciation
     return "".join(r if p == "ー" and r in "アイウエオ" else p for r, p in zip(reading, pronunciation))
 
 
-def mecab_readings(sentences, mecab=None):
-    """Run MeCab once over several kanji-bearing strings; per string a list of (surface, katakana
-    or '' when the dictionary does not know the word)."""
-    command = [mecab or MECAB, "-F", "%m\\t%f[7]\\t%f[8]\\n", "-U", "%m\\t\\t\\n", "-E", "EOS\\n", "-B", ""]
-    try:
-        result = subprocess.run(command, input="\n".join(sentences) + "\n", capture_output=True,
-                                text=True, encoding="utf-8", timeout=MECAB_TIMEOUT_SECONDS)
-    except (FileNotFoundError, PermissionError):
-        raise HyojoError("reading kanji needs the `%s` program, which was not found: %s"
-                         % (command[0], INSTALL_MECAB)) from None
-    except subprocess.TimeoutExpired:
-        raise HyojoError("MeCab did not answer within %d s while reading %r"
-                         % (MECAB_TIMEOUT_SECONDS, sentences[0][:40])) from None
-    lines = result.stdout.splitlines()
-    # MeCab exits 0 even without a dictionary, so trust only complete output.
-    if result.returncode != 0 or lines.count("EOS") != len(sentences):
-        detail = (result.stderr.strip().splitlines() or ["no output"])[0]
-        raise HyojoError("MeCab could not read the text (%s): %s" % (detail, INSTALL_MECAB))
-    words, out = [], []
-    for line in lines:
-        if line == "EOS":
-            out.append(words)
-            words = []
-            continue
-        surface, _, rest = line.partition("\t")
-        reading, _, pronunciation = rest.partition("\t")
-        # entries without a reading print * (or nothing) in those fields
-        reading, pronunciation = (to_katakana(f) if f != "*" else "" for f in (reading, pronunciation))
-        if reading and not all(is_kana(c) for c in reading):
-            raise HyojoError("MeCab gave %r as the reading of %r, not kana; its dictionary is not IPAdic-like: %s"
-                             % (reading, surface, INSTALL_MECAB))
-        out_kana = _merge_reading(reading, pronunciation)
-        words.append((surface, out_kana))
-    return out
+@dataclass
+class Options:
+    """How to read: spelled or said, which MeCab dictionary, and whether fallbacks are errors."""
+    spelling: bool = False
+    dictionary: str = None
+    strict: bool = False
+    mecab: str = None
 
 
-def _read_kanji_runs(runs, out_pieces, text, mecab):
-    """Readings of every (start, run) holding kanji, in one MeCab call; fills out_pieces[start]."""
-    if not runs:
-        return
-    results = mecab_readings([norm for _, norm, _ in runs], mecab)
-    for (start, norm, spans), words in zip(runs, results):
-        piece = Reading()
-        pos = 0
-        for surface, kana in words:
-            at = norm.find(surface, pos)
-            if at < 0:
-                raise HyojoError("MeCab returned the word %r, which is not in %r" % (surface, norm))
-            a, b = spans[at][0], spans[at + len(surface) - 1][1]
-            if not kana:
-                if all(is_kana(c) for c in surface):
-                    kana = to_katakana(surface)
-                else:
-                    raise HyojoError("MeCab has no reading for %r at position %d of %r; write that word in kana"
-                                     % (text[a:b], a, text))
-            if len(kana) == len(surface) and all(is_kana(c) for c in surface):
-                # kana written as kana keep one span per character
-                for k, (c0, c1) in zip(kana, spans[at:at + len(surface)]):
-                    piece.add(k, c0, c1)
-            else:
-                piece.add(kana, a, b)
-            pos = at + len(surface)
-        out_pieces[start] = piece
+class _Plan:
+    """One text on its way to katakana: its normalized form, the pieces read so far, the kanji runs
+    waiting for MeCab, and the warnings."""
+
+    def __init__(self, text, options):
+        self.text, self.options = text, options
+        self.norm, self.spans = _normalize(text)
+        self.pieces = {}   # start index in norm -> (Reading, end index in norm)
+        self.kanji_runs = []  # (start, run, spans)
+        self.warnings = []
+
+    def warn(self, a, b, message):
+        """A fallback for text[a:b]: an error when strict, else a warning kept with the reading."""
+        warning = ReadingWarning(self.text[a:b], a, b, message)
+        if self.options.strict:
+            raise HyojoError("%s (of %r)" % (warning, self.text))
+        self.warnings.append(warning)
+
+    def kana(self, spelled):
+        return spelled if self.options.spelling else numbers.said(spelled)
 
 
-def read_text(text, mecab=None):
-    """Any mix of kana, romaji and kanji (plus punctuation) -> Reading in katakana.
-
-    Kanji, with the kana around them (okurigana and particles give MeCab its context), go through
-    MeCab; text without kanji never starts it. ``mecab`` overrides the executable for tests or
-    unusual installs. Characters that are neither are passed through for ``morae.segment``.
-    """
-    norm, spans = _normalize(text)
-    pieces = {}  # start index in norm -> Reading of a run read as a whole
-    kanji_runs, i, n = [], 0, len(norm)
+def _plan_text(text, options):
+    """Read everything but kanji runs (kana, romaji, numbers, letters, symbols) into pieces."""
+    plan = _Plan(text, options)
+    norm, spans, n = plan.norm, plan.spans, len(plan.norm)
+    i = 0
     while i < n:
         c = norm[i]
         if is_kana(c) or is_kanji(c):
@@ -266,31 +242,217 @@ def read_text(text, mecab=None):
             while j < n and (is_kana(norm[j]) or is_kanji(norm[j])):
                 j += 1
             if any(is_kanji(ch) for ch in norm[i:j]):
-                kanji_runs.append((i, norm[i:j], spans[i:j]))
+                plan.kanji_runs.append((i, norm[i:j], spans[i:j]))
             i = j
+        elif "0" <= c <= "9":
+            spelled, j = numbers.read_arabic(norm, i, after_month=norm[:i].endswith("月"))
+            if j < n - 1 and norm[j] in "~〜" and "0" <= norm[j + 1] <= "9":
+                spelled, j = spelled + "カラ", j + 1  # 3～5: "three to five"
+            i = _add_piece(plan, i, j, plan.kana(spelled))
         elif is_romaji_letter(c):
             j = i
             while j < n and (is_romaji_letter(norm[j]) or norm[j] in "'-"):
                 j += 1
-            piece = Reading()
-            _read_romaji(norm[i:j], spans[i:j], piece, text)
-            pieces[i] = (piece, j)
-            i = j
+            i = _add_piece(plan, i, j, None, _read_latin(plan, i, j))
+        elif c in numbers.SYMBOLS:
+            i = _add_piece(plan, i, i + 1, plan.kana(numbers.SYMBOLS[c]))
         else:
             i += 1
-    kanji = {}
-    _read_kanji_runs(kanji_runs, kanji, text, mecab)
-    for start, norm_run, _ in kanji_runs:
-        pieces[start] = (kanji[start], start + len(norm_run))
+    return plan
 
-    out = Reading()
-    i = 0
+
+def _add_piece(plan, i, j, kana, piece=None):
+    if piece is None:
+        piece = Reading()
+        piece.add(kana, plan.spans[i][0], plan.spans[j - 1][1])
+    plan.pieces[i] = (piece, j)
+    return j
+
+
+def _read_latin(plan, i, j):
+    """A run of Latin letters: capitals (DNA, NHK) are spelled out letter by letter, other runs are
+    romaji; a run that is not romaji (iPhone) is spelled out too, with a warning."""
+    run, spans = plan.norm[i:j], plan.spans[i:j]
+    letters = [c for c in run if c.isalpha()]
+    piece = Reading()
+    if letters and all("A" <= c <= "Z" for c in letters):
+        for c, (a, b) in zip(run, spans):
+            if c in numbers.LETTERS:
+                piece.add(numbers.LETTERS[c], a, b)
+        return piece
+    try:
+        _read_romaji(run, spans, piece, plan.text)
+    except HyojoError as error:
+        a, b = spans[0][0], spans[-1][1]
+        plan.warn(a, b, "not romaji (%s); spelled out letter by letter" % str(error).split(" (")[0])
+        piece = Reading()
+        for c, (x, y) in zip(run, spans):
+            if c.upper() in numbers.LETTERS:
+                piece.add(numbers.LETTERS[c.upper()], x, y)
+    return piece
+
+
+def _merge_numerals(words, dic):
+    """Numerals the dictionary cut into digits (八 百) or that carry a counter (一 本, 八 日) -> one
+    word read by numbers.py, with the sound changes dictionaries miss (ハッピャク, イッポン, ヨウカ)."""
+    out, k = [], 0
+    while k < len(words):
+        j = k
+        while j < len(words) and words[j].pos.startswith(dic.numeral if dic else "名詞,数") \
+                and numbers.kanji_number_value(words[j].surface) is not None:
+            j += 1
+        if j == k:
+            out.append(words[k])
+            k += 1
+            continue
+        numeral = "".join(w.surface for w in words[k:j])
+        counter = words[j].surface if j < len(words) and words[j].surface in numbers.COUNTERS else None
+        after_month = bool(out) and out[-1].surface.endswith("月")
+        if j - k == 1 and counter is None:
+            out.append(words[k])
+            k += 1
+            continue
+        kana = numbers.read_kanji_number(numeral, counter, after_month)
+        end = j + (1 if counter else 0)
+        if kana is None:
+            out.extend(words[k:end])
+        else:
+            out.append(dictionaries.Word(numeral + (counter or ""), kana, numbers.said(kana), "名詞,数"))
+        k = end
+    return out
+
+
+def _join_unknown(words):
+    """Neighbouring words without a reading become one (去 々 -> 去々), so a fallback reads them
+    together and 々 can repeat the kanji before it."""
+    out = []
+    for word in words:
+        if out and not word.spelled and not out[-1].spelled and not _all_kana(word.surface) \
+                and not _all_kana(out[-1].surface):
+            out[-1] = dictionaries.Word(out[-1].surface + word.surface, "", "", out[-1].pos)
+        else:
+            out.append(word)
+    return out
+
+
+def _word_kana(word, spelling):
+    if spelling:
+        return _merge_reading(word.spelled, word.said)
+    return word.said
+
+
+def _fallback_readings(surfaces, main, options):
+    """Readings for words the main dictionary does not know: surface -> (kana, warning text).
+    Other installed dictionaries first (one MeCab call each), then KANJIDIC kanji by kanji."""
+    found = {}
+    left = sorted(set(surfaces))
+    for other in dictionaries.installed_dictionaries():
+        if not left or other == main:
+            continue
+        results = dictionaries.run(left, other, options.mecab)
+        for surface, words in zip(left, results):
+            kana = "".join(_word_kana(w, options.spelling) if w.spelled else to_katakana(w.surface)
+                           for w in words)
+            if words and all(w.spelled or _all_kana(w.surface) for w in words) and _all_kana(kana):
+                found[surface] = (kana, "not in %s; read as %s from %s" % (
+                    main.name if main else "the dictionary", kana, other.name))
+        left = [s for s in left if s not in found]
+    table = dictionaries.kanji_readings()
+    for surface in left:
+        kana, previous = "", ""
+        for c in surface:
+            reading = previous if c in "々〻" else table.get(c, "") or (to_katakana(c) if is_kana(c) else "")
+            if not reading:
+                break
+            kana, previous = kana + reading, reading
+        else:
+            found[surface] = (kana, "in no dictionary; read kanji by kanji as %s (KANJIDIC); write it in kana "
+                                    "if that is wrong" % kana)
+    return found
+
+
+def _all_kana(text):
+    return all(is_kana(c) for c in text)
+
+
+def _read_kanji_runs(plans, options):
+    """Read the kanji runs of every plan with one MeCab call (plus one per fallback dictionary)."""
+    runs = [(plan, run) for plan in plans for run in plan.kanji_runs]
+    if not runs:
+        return
+    main = dictionaries.choose(options.dictionary)
+    results = dictionaries.run([norm for _, (_, norm, _) in runs], main, options.mecab)
+    results = [_join_unknown(_merge_numerals(words, main)) for words in results]
+    unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
+    fallback = _fallback_readings(unknown, main, options) if unknown else {}
+    for (plan, (start, norm, spans)), words in zip(runs, results):
+        plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
+
+
+def _assemble_run(plan, norm, spans, words, fallback):
+    """One kanji run's Reading from its MeCab words; spans point at each word in the text."""
+    piece, pos = Reading(), 0
+    for word in words:
+        at = norm.find(word.surface, pos)
+        if at < 0:
+            raise HyojoError("MeCab returned the word %r, which is not in %r" % (word.surface, norm))
+        a, b = spans[at][0], spans[at + len(word.surface) - 1][1]
+        pos = at + len(word.surface)
+        if word.spelled:
+            kana = _word_kana(word, plan.options.spelling)
+            if not all(is_kana(c) for c in kana):
+                raise HyojoError("MeCab gave %r as the reading of %r, not kana; its dictionary is not one of "
+                                 "%s: %s" % (kana, word.surface, ", ".join(dictionaries.BY_NAME),
+                                             dictionaries.INSTALL))
+        elif _all_kana(word.surface):
+            kana = to_katakana(word.surface)
+        elif word.surface in fallback:
+            kana, message = fallback[word.surface]
+            plan.warn(a, b, message)
+        else:
+            plan.warn(a, b, "cannot be read by any installed dictionary or KANJIDIC; skipped as a pause; "
+                            "write that word in kana")
+            kana = " "
+        if len(kana) == len(word.surface) and _all_kana(word.surface):
+            # kana written as kana keep one span per character
+            for k, (c0, c1) in zip(kana, spans[at:at + len(word.surface)]):
+                piece.add(k, c0, c1)
+        else:
+            piece.add(kana, a, b)
+    return piece
+
+
+def _finish(plan):
+    out = Reading(warnings=plan.warnings)
+    i, n = 0, len(plan.norm)
     while i < n:
-        if i in pieces:
-            piece, i = pieces[i]
+        if i in plan.pieces:
+            piece, i = plan.pieces[i]
             out.kana += piece.kana
             out.spans.extend(piece.spans)
         else:
-            out.add(to_katakana(norm[i]), *spans[i])
+            out.add(to_katakana(plan.norm[i]), *plan.spans[i])
             i += 1
     return out
+
+
+def read_texts(texts, options=None):
+    """Several texts -> one Reading each, with all their kanji read in one MeCab call: batches and
+    scripts pay MeCab's start-up once."""
+    options = options or Options()
+    plans = [_plan_text(text, options) for text in texts]
+    _read_kanji_runs(plans, options)
+    return [_finish(plan) for plan in plans]
+
+
+def read_text(text, mecab=None, options=None):
+    """Any mix of kana, romaji and kanji (plus punctuation, numbers, symbols) -> Reading in katakana.
+
+    Kanji, with the kana around them (okurigana and particles give MeCab its context), go through
+    MeCab; text without kanji never starts it. ``mecab`` overrides the executable for tests or
+    unusual installs. Characters that are none of these are passed through for ``morae.segment``.
+    """
+    options = options or Options()
+    if mecab is not None:
+        options = Options(options.spelling, options.dictionary, options.strict, mecab)
+    return read_texts([text], options)[0]

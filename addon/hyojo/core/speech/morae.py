@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
 from ..errors import HyojoError
-from .kana import Reading, read_text, to_katakana
+from .kana import Options, Reading, ReadingWarning, read_texts, to_katakana
 
 KINDS = ("vowel", "cv", "hatsuon", "sokuon", "long", "pause")
 # Lips close for m, b, p. ヴ is counted too: most speakers say it as [b], and a [v] still
@@ -19,10 +19,11 @@ SHORT_PAUSE, LONG_PAUSE, WORD_GAP = "、", "。", " "
 PAUSES = {"、": SHORT_PAUSE, ",": SHORT_PAUSE, "，": SHORT_PAUSE, ";": SHORT_PAUSE, ":": SHORT_PAUSE,
           "。": LONG_PAUSE, ".": LONG_PAUSE, "．": LONG_PAUSE, "!": LONG_PAUSE, "！": LONG_PAUSE,
           "?": LONG_PAUSE, "？": LONG_PAUSE, "…": LONG_PAUSE, "‥": LONG_PAUSE,
-          " ": WORD_GAP, "\u3000": WORD_GAP, "\t": WORD_GAP, "\n": LONG_PAUSE, "\r": WORD_GAP, "・": WORD_GAP}
+          " ": WORD_GAP, "\u3000": WORD_GAP, "\t": WORD_GAP, "\n": LONG_PAUSE, "\r": WORD_GAP}
 PAUSE_STRENGTH = {WORD_GAP: 0, SHORT_PAUSE: 1, LONG_PAUSE: 2}
-# Brackets and quotes are not spoken; they are skipped rather than refused.
-SILENT = "「」『』（）()[]{}“”‘’\"'〈〉《》【】〔〕"
+# Brackets and quotes are not spoken; they are skipped rather than refused. ・ joins the parts of
+# a name (アイリーン・ペパーバーグ) without a pause, so ン still closes the lips before ペ.
+SILENT = "「」『』（）()[]{}“”‘’\"'〈〉《》【】〔〕・"
 LONG_MARKS = "ー〜～~-"  # ～ arrives as ~ after width normalization; - is a hurried ー
 SMALL_Y = {"ャ": "a", "ュ": "u", "ョ": "o"}
 SMALL_VOWEL = {"ァ": "a", "ィ": "i", "ゥ": "u", "ェ": "e", "ォ": "o"}
@@ -128,12 +129,14 @@ def mark_context(morae):
     return morae
 
 
-def segment(kana, spans=None, source=None):
+def segment(kana, spans=None, source=None, strict=True, warnings=None):
     """Kana (katakana or hiragana) with pause punctuation -> list of Mora.
 
     ``spans`` gives each character's (start, end) in ``source`` (defaults: the kana itself).
     Runs of pause characters become one pause mora, the strongest of them: 。.!?… and newlines
-    are long pauses, 、,;: short ones, spaces and ・ word gaps. Brackets and quotes are skipped.
+    are long pauses, 、,;: short ones, spaces word gaps. Brackets, quotes and ・ are skipped.
+    A character that cannot be said is an error naming it, or, unless ``strict``, a word gap
+    with a ReadingWarning appended to ``warnings``.
     """
     if isinstance(kana, Reading):
         kana, spans = kana.kana, kana.spans
@@ -142,81 +145,117 @@ def segment(kana, spans=None, source=None):
         spans = [(i, i + 1) for i in range(len(kana))]
     source = kana if source is None else source
     morae: List[Mora] = []
-
-    def where(k):
-        return "at position %d of %r" % (spans[k][0], source)
-
     for k, ch in enumerate(kana):
-        span = spans[k]
-        prev = morae[-1] if morae else None
-        if ch in PAUSES:
-            pause = PAUSES[ch]
-            if prev and prev.is_pause:
-                if PAUSE_STRENGTH[pause] > PAUSE_STRENGTH[prev.text]:
-                    prev.text = pause
-                prev.source_span = (prev.source_span[0], span[1])
-            else:
-                morae.append(make_mora(pause, "", None, "pause", span))
-        elif ch in SILENT:
-            continue
-        elif ch in KANA:
-            c, v = KANA[ch]
-            morae.append(make_mora(ch, c, v, "vowel" if c == "" else "cv", span))
-        elif ch == "ン":
-            morae.append(make_mora(ch, "", None, "hatsuon", span))
-        elif ch == "ッ":
-            morae.append(make_mora(ch, "", None, "sokuon", span))
-        elif ch in SMALL_Y or ch in SMALL_VOWEL:
-            vowel = SMALL_Y.get(ch) or SMALL_VOWEL[ch]
-            joined = _combine_small(prev, ch, vowel) if prev else None
-            if joined is not None:
-                bilabial, rounded = _onset_flags(joined)
-                prev.text += ch
-                prev.consonant, prev.vowel, prev.kind = joined, vowel, "cv" if joined else "vowel"
-                prev.bilabial_closure, prev.rounded = bilabial, rounded
-                prev.source_span = (prev.source_span[0], span[1])
-            elif prev and prev.vowel == vowel and not prev.is_pause:
-                morae.append(make_mora(ch, "", vowel, "long", span))
-            else:
-                # a stray small kana is said as its full-size self
-                morae.append(make_mora(ch, "y" if ch in SMALL_Y else "", vowel, "cv" if ch in SMALL_Y else "vowel",
-                                       span))
-        elif ch in LONG_MARKS:
-            if not prev or prev.is_pause:
-                raise HyojoError("the long vowel mark %r %s follows no vowel" % (ch, where(k)))
-            morae.append(make_mora("ー", "", prev.vowel, "long", span))
-        elif ch in "ヽヾ":
-            # iteration marks repeat the kana before them (ヾ voiced)
-            if not prev or prev.kind not in ("vowel", "cv"):
-                raise HyojoError("the iteration mark %r %s repeats no kana" % (ch, where(k)))
-            base = prev.text[0]
-            if ch == "ヾ":
-                base = unicodedata.normalize("NFC", base + "\u3099")
-            if base not in KANA:
-                raise HyojoError("the iteration mark %r %s cannot repeat %r" % (ch, where(k), prev.text))
-            c, v = KANA[base]
-            morae.append(make_mora(base, c, v, "vowel" if c == "" else "cv", span))
-        else:
-            what = "digit" if ch.isdigit() else "character"
-            hint = "write numbers in kana" if ch.isdigit() else "use kana, kanji, romaji or 、。,.!? and spaces"
-            raise HyojoError("unknown %s %r %s; %s" % (what, ch, where(k), hint))
+        try:
+            _segment_char(morae, ch, spans[k], source)
+        except HyojoError as error:
+            if strict:
+                raise
+            a, b = spans[k]
+            if warnings is not None:
+                warnings.append(ReadingWarning(source[a:b], a, b, str(error).split(" at position")[0]
+                                               + "; skipped as a pause"))
+            _segment_char(morae, WORD_GAP, spans[k], source)
     return mark_context(morae)
 
 
-def text_to_morae(text, mecab=None, keep_edge_pauses=False):
+def _segment_char(morae, ch, span, source):
+    """Add the mora (or pause, or nothing) that one character of kana makes to ``morae``."""
+    prev = morae[-1] if morae else None
+    where = "at position %d of %r" % (span[0], source)
+    if ch in PAUSES:
+        pause = PAUSES[ch]
+        if prev and prev.is_pause:
+            if PAUSE_STRENGTH[pause] > PAUSE_STRENGTH[prev.text]:
+                prev.text = pause
+            prev.source_span = (prev.source_span[0], span[1])
+        else:
+            morae.append(make_mora(pause, "", None, "pause", span))
+    elif ch in SILENT:
+        return
+    elif ch in KANA:
+        c, v = KANA[ch]
+        morae.append(make_mora(ch, c, v, "vowel" if c == "" else "cv", span))
+    elif ch == "ン":
+        morae.append(make_mora(ch, "", None, "hatsuon", span))
+    elif ch == "ッ":
+        morae.append(make_mora(ch, "", None, "sokuon", span))
+    elif ch in SMALL_Y or ch in SMALL_VOWEL:
+        _add_small(morae, prev, ch, span)
+    elif ch in LONG_MARKS:
+        if not prev or prev.is_pause:
+            raise HyojoError("the long vowel mark %r %s follows no vowel" % (ch, where))
+        morae.append(make_mora("ー", "", prev.vowel, "long", span))
+    elif ch in "ヽヾ":
+        # iteration marks repeat the kana before them (ヾ voiced)
+        if not prev or prev.kind not in ("vowel", "cv"):
+            raise HyojoError("the iteration mark %r %s repeats no kana" % (ch, where))
+        base = prev.text[0]
+        if ch == "ヾ":
+            base = unicodedata.normalize("NFC", base + "\u3099")
+        if base not in KANA:
+            raise HyojoError("the iteration mark %r %s cannot repeat %r" % (ch, where, prev.text))
+        c, v = KANA[base]
+        morae.append(make_mora(base, c, v, "vowel" if c == "" else "cv", span))
+    else:
+        what = "digit" if ch.isdigit() else "character"
+        hint = "write numbers in kana" if ch.isdigit() else "use kana, kanji, romaji or 、。,.!? and spaces"
+        raise HyojoError("unknown %s %r %s; %s" % (what, ch, where, hint))
+
+
+def _add_small(morae, prev, ch, span):
+    """A small kana: joins the mora before it (キャ ファ), lengthens it (カァ), or stands alone."""
+    vowel = SMALL_Y.get(ch) or SMALL_VOWEL[ch]
+    joined = _combine_small(prev, ch, vowel) if prev else None
+    if joined is not None:
+        bilabial, rounded = _onset_flags(joined)
+        prev.text += ch
+        prev.consonant, prev.vowel, prev.kind = joined, vowel, "cv" if joined else "vowel"
+        prev.bilabial_closure, prev.rounded = bilabial, rounded
+        prev.source_span = (prev.source_span[0], span[1])
+    elif prev and prev.vowel == vowel and not prev.is_pause:
+        morae.append(make_mora(ch, "", vowel, "long", span))
+    else:
+        # a stray small kana is said as its full-size self
+        morae.append(make_mora(ch, "y" if ch in SMALL_Y else "", vowel, "cv" if ch in SMALL_Y else "vowel", span))
+
+
+def texts_to_morae(texts, options=None, keep_edge_pauses=False):
+    """Several texts -> per text (list of Mora, list of ReadingWarning); all their kanji are read
+    in one MeCab call, which is what makes batches and scripts fast."""
+    options = options or Options()
+    for text in texts:
+        if not isinstance(text, str):
+            raise HyojoError("the text to read must be a string, got %s" % type(text).__name__)
+    out = []
+    for text, reading in zip(texts, read_texts(texts, options)):
+        warnings = list(reading.warnings)
+        morae = segment(reading, source=text, strict=options.strict, warnings=warnings)
+        if not keep_edge_pauses:
+            while morae and morae[0].is_pause:
+                morae.pop(0)
+            while morae and morae[-1].is_pause:
+                morae.pop()
+        out.append((morae, warnings))
+    return out
+
+
+def text_to_morae(text, mecab=None, keep_edge_pauses=False, spelling=False, dictionary=None, strict=False,
+                  warnings=None):
     """Any Japanese text (kana, romaji, or kanji read by MeCab) -> list of Mora with spans into ``text``.
 
+    Kanji are read as said unless ``spelling`` (the kana as written, as the paper spells its words);
+    ``dictionary`` names the MeCab dictionary (default: the best installed). Words that need a
+    fallback reading are appended to ``warnings`` (a list) as ReadingWarning, or raise with ``strict``.
     Leading and trailing pauses are dropped unless ``keep_edge_pauses``: silence before the first
     and after the last mora is the caller's to place.
     """
     if not isinstance(text, str):
         raise HyojoError("the text to read must be a string, got %s" % type(text).__name__)
-    morae = segment(read_text(text, mecab), source=text)
-    if not keep_edge_pauses:
-        while morae and morae[0].is_pause:
-            morae.pop(0)
-        while morae and morae[-1].is_pause:
-            morae.pop()
+    options = Options(spelling, dictionary, strict, mecab)
+    ((morae, found),) = texts_to_morae([text], options, keep_edge_pauses)
+    if warnings is not None:
+        warnings.extend(found)
     return morae
 
 
