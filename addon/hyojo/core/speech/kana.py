@@ -217,6 +217,9 @@ class _Plan:
         self.norm, self.spans = _normalize(text)
         self.pieces = {}   # start index in norm -> (Reading, end index in norm)
         self.kanji_runs = []  # (start, run, spans)
+        # kana that may hold the particles は へ (キツネは): MeCab tells the particle from the
+        # syllable (はな); only its particles are taken, the rest stays as the user spelled it
+        self.particle_runs = []
         self.warnings = []
 
     def warn(self, a, b, message):
@@ -243,6 +246,8 @@ def _plan_text(text, options):
                 j += 1
             if any(is_kanji(ch) for ch in norm[i:j]):
                 plan.kanji_runs.append((i, norm[i:j], spans[i:j]))
+            elif not options.spelling and _may_hold_particle(norm, i, j):
+                plan.particle_runs.append((i, norm[i:j], spans[i:j]))
             i = j
         elif "0" <= c <= "9":
             spelled, j = numbers.read_arabic(norm, i, after_month=norm[:i].endswith("月"))
@@ -259,6 +264,14 @@ def _plan_text(text, options):
         else:
             i += 1
     return plan
+
+
+def _may_hold_particle(norm, i, j):
+    """Whether kana norm[i:j] may hold the particle は or へ: one follows a word, so a は that
+    starts the text or a phrase (は alone, はな) is a syllable."""
+    if any(p in norm[i + 1:j] for p in "はへ"):
+        return True
+    return norm[i] in "はへ" and i > 0 and norm[i - 1] not in " \u3000\t\n、。,.!?「『（("
 
 
 def _add_piece(plan, i, j, kana, piece=None):
@@ -335,10 +348,18 @@ def _join_unknown(words):
     return out
 
 
+# Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ),
+# or more colloquially (本当 ホント); いう is said ユー.
+# Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
+SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー"}
+# 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
+NANI_BEFORE = ("も", "か", "が", "を", "に")
+
+
 def _word_kana(word, spelling):
     if spelling:
         return _merge_reading(word.spelled, word.said)
-    return word.said
+    return SAID_AS.get(word.surface, word.said)
 
 
 def _fallback_readings(surfaces, main, options):
@@ -376,16 +397,34 @@ def _all_kana(text):
 
 
 def _read_kanji_runs(plans, options):
-    """Read the kanji runs of every plan with one MeCab call (plus one per fallback dictionary)."""
-    runs = [(plan, run) for plan in plans for run in plan.kanji_runs]
+    """Read the kanji runs (and kana runs with particles) of every plan with one MeCab call, plus
+    one per fallback dictionary."""
+    runs = [(plan, run, False) for plan in plans for run in plan.kanji_runs]
+    runs += [(plan, run, True) for plan in plans for run in plan.particle_runs]
     if not runs:
         return
     main = dictionaries.choose(options.dictionary)
-    results = dictionaries.run([norm for _, (_, norm, _) in runs], main, options.mecab)
-    results = [_join_unknown(_merge_numerals(words, main)) for words in results]
+    try:
+        results = dictionaries.run([norm for _, (_, norm, _), _ in runs], main, options.mecab)
+    except HyojoError:
+        if any(not particles for _, _, particles in runs):
+            raise
+        return  # kana alone never needs MeCab: without it they are read as written
+    results = [_merge_numerals(words, main) for words in results]
+    for words in results:
+        for w in words:
+            if w.spelled and not _all_kana(w.spelled):
+                w.spelled = w.said = ""  # IPAdic "reads" 々 as 々: that is no reading
+    results = [_join_unknown(words) for words in results]
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
-    for (plan, (start, norm, spans)), words in zip(runs, results):
+    for words in results:
+        for k, w in enumerate(words[:-1]):
+            if w.surface == "何" and words[k + 1].surface in NANI_BEFORE:
+                w.said = "ナニ"
+    for (plan, (start, norm, spans), particles), words in zip(runs, results):
+        if particles:
+            words = [w if w.pos.startswith("助詞") else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
 
 

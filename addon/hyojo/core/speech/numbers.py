@@ -5,7 +5,7 @@ The readings follow the standard tables of Japanese counters and their sound cha
   * a counter starting with k, s, t or h geminates after 1, 6, 8, 10 and 100 (イッコ, ロッカイ,
     ハッサイ, ジュッテン, ヒャッポン); h becomes p after the geminate, and b after 3 and after
     千/万 or 何 (サンボン, センボン); 分 is p after 3 and 4 as well (サンプン, ヨンプン);
-  * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ and 9 ク before 時 and 月 (シチジ, クガツ),
+  * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ and 9 ク before 時 月 日 (シチジ, クガツ),
     and 4月 is シガツ;
   * 一人 二人 are ヒトリ フタリ; days of the month 2-10, 14, 20 and 24 have native readings
     (フツカ ... トオカ, ジュウヨッカ, ハツカ); 一日 is ツイタチ after a month, イチニチ otherwise;
@@ -27,7 +27,8 @@ GEMINATE = {1: "イッ", 6: "ロッ", 8: "ハッ", 10: "ジュッ", 100: "ヒャ
 VOICED = str.maketrans("カキクケコサシスセソタチツテトハヒフヘホ", "ガギグゲゴザジズゼゾダヂヅデドバビブベボ")
 SEMI_VOICED = str.maketrans("ハヒフヘホ", "パピプペポ")
 
-# counter -> (reading, row): row 'k'/'s'/'t'/'h' for the geminating initials, '' for the others
+# counter -> (reading, row): row 'k'/'s'/'t'/'h' for the geminating initials, 'p' for loan words
+# in p (only 10 geminates: ジュッパーセント), '' for the others
 COUNTERS = {
     "本": ("ホン", "h"), "匹": ("ヒキ", "h"), "杯": ("ハイ", "h"), "分": ("フン", "h"), "泊": ("ハク", "h"),
     "発": ("ハツ", "h"), "歩": ("ホ", "h"), "品": ("ヒン", "h"), "票": ("ヒョウ", "h"),
@@ -42,14 +43,14 @@ COUNTERS = {
     "時間": ("ジカン", ""), "時": ("ジ", ""), "秒": ("ビョウ", ""), "度": ("ド", ""), "円": ("エン", ""),
     "番": ("バン", ""), "枚": ("マイ", ""), "倍": ("バイ", ""), "名": ("メイ", ""), "位": ("イ", ""),
     "割": ("ワリ", ""), "つ": ("", ""), "個目": ("コメ", "k"), "番目": ("バンメ", ""), "人目": ("ニンメ", ""),
-    "%": ("パーセント", ""), "％": ("パーセント", ""), "キロ": ("キロ", "k"), "メートル": ("メートル", ""),
+    "%": ("パーセント", "p"), "％": ("パーセント", "p"), "パーセント": ("パーセント", "p"), "キロ": ("キロ", "k"), "メートル": ("メートル", ""),
     "センチ": ("センチ", "s"), "ページ": ("ページ", ""), "ドル": ("ドル", ""), "歳代": ("サイダイ", "s"),
 }
 LONGEST_COUNTER = max(len(c) for c in COUNTERS)
 # 4 and 7 and 9 before these counters
 FOUR_YO = ("人", "年", "時", "円", "時間", "年間", "人目")
-SEVEN_SHICHI = ("時", "月", "時間")
-NINE_KU = ("時", "月", "時間")
+SEVEN_SHICHI = ("時", "月", "時間", "日")
+NINE_KU = ("時", "月", "時間", "日")
 NATIVE_DAYS = {2: "フツカ", 3: "ミッカ", 4: "ヨッカ", 5: "イツカ", 6: "ムイカ", 7: "ナノカ", 8: "ヨウカ",
                9: "ココノカ", 10: "トオカ", 14: "ジュウヨッカ", 20: "ハツカ", 24: "ニジュウヨッカ"}
 NATIVE_TSU = {1: "ヒトツ", 2: "フタツ", 3: "ミッツ", 4: "ヨッツ", 5: "イツツ", 6: "ムッツ", 7: "ナナツ",
@@ -60,7 +61,7 @@ LETTERS = dict(zip("ABCDEFGHIJKLMNOPQRSTUVWXYZ", (
     "エス ティー ユー ブイ ダブリュー エックス ワイ ゼット").split()))
 SYMBOLS = {"%": "パーセント", "&": "アンド", "+": "プラス", "=": "イコール", "×": "カケル", "÷": "ワル",
            "@": "アット", "℃": "ド", "°": "ド", "#": "シャープ", "$": "ドル", "¥": "エン", "￥": "エン"}
-NUMBER = re.compile(r"\d{1,3}(?:,\d{3})+(?!\d)|\d+")
+NUMBER = re.compile(r"(?:\d+[兆億万])+\d*|\d{1,3}(?:,\d{3})+(?!\d)|\d+")
 
 
 def _under_ten_thousand(n, last_geminates=False):
@@ -144,23 +145,25 @@ def _counted(n, counter, after_month=False):
             digit = "シチ"
         elif last == 9 and counter in NINE_KU:
             digit = "ク"
-        if row and last in GEMINATE:
+        if row and row != "p" and last in GEMINATE:
             digit = GEMINATE[last]
         number = head + digit
     else:
-        number = number_kana(n, last_geminates=bool(row) and last in (10, 100))
+        number = number_kana(n, last_geminates=bool(row) and (last == 10 or last == 100 and row != "p"))
+    return number + _counter_initial(reading, row, counter, number, last)
+
+
+def _counter_initial(reading, row, counter, number, last):
+    """The counter with its first kana changed as the number before it asks (ポン ボン)."""
+    first = reading[:1]
     if row == "h":
         if number.endswith("ッ"):
-            reading = reading.translate(SEMI_VOICED)
+            first = first.translate(SEMI_VOICED)
         elif last == 3 or last >= 1000 or (counter == "分" and last == 4):
-            reading = reading.translate(SEMI_VOICED if counter == "分" else VOICED)
-    elif counter in ("階", "軒") and last == 3:
-        reading = reading.translate(VOICED)
-    elif counter == "足" and (last == 3 or last >= 1000):
-        reading = reading.translate(VOICED)
-    elif counter == "千" and last == 3:
-        reading = reading.translate(VOICED)
-    return number + reading
+            first = first.translate(SEMI_VOICED if counter == "分" else VOICED)
+    elif counter in ("階", "軒") and last == 3 or counter == "足" and (last == 3 or last >= 1000):
+        first = first.translate(VOICED)
+    return first + reading[1:]
 
 
 def said(kana):
@@ -189,7 +192,7 @@ def read_arabic(text, at, after_month=False):
     """The number starting at text[at] (digits, 1,000 separators, a decimal part) with the counter
     or symbol after it -> (spelled kana, end index)."""
     m = NUMBER.match(text, at)
-    value = int(m.group().replace(",", ""))
+    value = _arabic_value(m.group())
     end = m.end()
     if end + 1 < len(text) + 1 and text[end:end + 1] == "." and end + 1 < len(text) and text[end + 1].isdigit():
         fraction = re.match(r"\d+", text[end + 1:]).group()
@@ -205,6 +208,14 @@ def read_arabic(text, at, after_month=False):
     if counter:
         return _counted(value, counter, after_month), end + len(counter)
     return number_kana(value), end
+
+
+def _arabic_value(digits):
+    """1,000 -> 1000; 1億2000万 -> 120000000 (Arabic digits with kanji group names)."""
+    total = 0
+    for part, group in re.findall(r"([\d,]+)([兆億万]?)", digits):
+        total += int(part.replace(",", "")) * KANJI_GROUPS.get(group, 1)
+    return total
 
 
 def _counter_at(text, at):

@@ -1,0 +1,120 @@
+"""How well text is read as said: mora error rate, sentence accuracy and lip-closure recall and
+precision against a corpus of official kana (JSUT basic5000, blender_tests/data/jsut_basic5000).
+
+Notation is normalised before comparing, because the same sound can be written two ways:
+  * morae compare as (onset, vowel) as OpenJTalk names them, so ヲ = オ, ヅ = ズ, ヂ = ジ;
+  * a long vowel is the same whether written ー or as the vowel repeated (カア = カー), so a vowel
+    mora equal to the vowel before it counts as ー; エイ and オウ are not folded: whether they are
+    said as one long vowel is exactly what is measured;
+  * pauses, punctuation and the corpus's prosody marks (^ $ [ ] # ? _) are not morae.
+"""
+import re
+from dataclasses import dataclass, field
+from typing import List
+
+from .kana import Options
+from .morae import segment, texts_to_morae
+
+PROSODY_MARKS = re.compile(r"[\^$\[\]#?_]")
+
+
+@dataclass
+class Sentence:
+    key: str
+    text: str
+    kana: str
+
+
+def read_corpus(path, limit=None):
+    """Sentences of a TSV corpus (id, text, kana with prosody marks)."""
+    out = []
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            key, text, kana = line.rstrip("\n").split("\t")
+            out.append(Sentence(key, text, PROSODY_MARKS.sub("", kana)))
+            if limit and len(out) >= limit:
+                break
+    return out
+
+
+def tokens(morae):
+    """(token, closes the lips) per sounding mora, with the notation normalised."""
+    out, previous = [], None
+    for m in morae:
+        if m.is_pause:
+            continue
+        if m.kind == "long" or (m.kind == "vowel" and previous is not None and m.vowel == previous):
+            token = m.vowel + ":"
+        elif m.kind in ("hatsuon", "sokuon"):
+            token = "N" if m.kind == "hatsuon" else "Q"
+        else:
+            token = m.consonant + m.vowel
+        out.append((token, m.bilabial_closure))
+        previous = m.vowel
+    return out
+
+
+def _align(a, b):
+    """Levenshtein alignment of two token lists: (distance, pairs of aligned indices)."""
+    n, m = len(a), len(b)
+    d = [[0] * (m + 1) for _ in range(n + 1)]
+    for i in range(n + 1):
+        d[i][0] = i
+    for j in range(m + 1):
+        d[0][j] = j
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            d[i][j] = min(d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1]))
+    pairs, i, j = [], n, m
+    while i > 0 and j > 0:
+        if d[i][j] == d[i - 1][j - 1] + (a[i - 1] != b[j - 1]):
+            pairs.append((i - 1, j - 1))
+            i, j = i - 1, j - 1
+        elif d[i][j] == d[i - 1][j] + 1:
+            i -= 1
+        else:
+            j -= 1
+    return d[n][m], pairs
+
+
+@dataclass
+class Score:
+    sentences: int = 0
+    exact: int = 0
+    refused: int = 0
+    warned: int = 0
+    morae: int = 0
+    errors: int = 0
+    closures_reference: int = 0
+    closures_read: int = 0
+    closures_matched: int = 0
+    wrong: List[tuple] = field(default_factory=list)
+
+    def to_dict(self):
+        return {"sentences": self.sentences, "sentence_accuracy": self.exact / max(self.sentences, 1),
+                "mora_error_rate": self.errors / max(self.morae, 1), "refused": self.refused,
+                "sentences_with_warnings": self.warned,
+                "closure_recall": self.closures_matched / max(self.closures_reference, 1),
+                "closure_precision": self.closures_matched / max(self.closures_read, 1)}
+
+
+def score(sentences, options=None):
+    """Read every sentence in one batch and compare it with its reference kana."""
+    result = Score()
+    read = texts_to_morae([s.text for s in sentences], options or Options())
+    for sentence, (morae, warnings) in zip(sentences, read):
+        ours = tokens(morae)
+        reference = tokens(segment(sentence.kana, strict=False))
+        distance, pairs = _align([t for t, _ in ours], [t for t, _ in reference])
+        result.sentences += 1
+        result.warned += bool(warnings)
+        result.morae += len(reference)
+        result.errors += distance
+        result.exact += distance == 0
+        result.closures_reference += sum(c for _, c in reference)
+        result.closures_read += sum(c for _, c in ours)
+        result.closures_matched += sum(ours[i][1] and reference[j][1] for i, j in pairs)
+        if distance:
+            result.wrong.append((sentence.key, sentence.text, "".join(m.text for m in morae if not m.is_pause),
+                                 sentence.kana))
+    return result

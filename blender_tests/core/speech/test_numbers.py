@@ -1,0 +1,120 @@
+"""hyojo.core.speech.numbers: numbers, counters, letters and symbols read aloud.
+
+The table is written from the counter tables of Japanese grammars and the NHK pronunciation
+dictionary's appendix (sound changes after 1 6 8 10 100, voicing after 3 and 千 万, the native
+day and people counts), not from the code. Readings are spelled (ジュウ); the pronunciation
+(ジュー) is checked separately.
+"""
+import shutil
+
+import pytest
+
+from hyojo.core.speech.kana import Options, read_text
+from hyojo.core.speech.numbers import kanji_number_value, read_arabic, read_kanji_number, said
+
+needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
+
+ARABIC = """
+0 ゼロ|1 イチ|2 ニ|3 サン|4 ヨン|5 ゴ|6 ロク|7 ナナ|8 ハチ|9 キュウ|10 ジュウ|11 ジュウイチ|14 ジュウヨン
+19 ジュウキュウ|20 ニジュウ|36 サンジュウロク|99 キュウジュウキュウ|100 ヒャク|200 ニヒャク|300 サンビャク
+400 ヨンヒャク|500 ゴヒャク|600 ロッピャク|700 ナナヒャク|800 ハッピャク|900 キュウヒャク|1000 セン
+2000 ニセン|3000 サンゼン|4000 ヨンセン|8000 ハッセン|9000 キュウセン|1877 センハッピャクナナジュウナナ
+1999 センキュウヒャクキュウジュウキュウ|2024 ニセンニジュウヨン|10000 イチマン|20000 ニマン
+100000 ジュウマン|1000000 ヒャクマン|10000000 イッセンマン|100000000 イチオク|1,000 セン
+12,345 イチマンニセンサンビャクヨンジュウゴ|1万 イチマン|3億 サンオク|1兆 イッチョウ|8兆 ハッチョウ
+10兆 ジュッチョウ|1億2000万 イチオクニセンマン|3.14 サンテンイチヨン|0.5 ゼロテンゴ|2.05 ニテンゼロゴ
+007 ゼロゼロナナ|110 ヒャクジュウ|1001 センイチ|3333 サンゼンサンビャクサンジュウサン
+"""
+COUNTED = """
+1本 イッポン|2本 ニホン|3本 サンボン|4本 ヨンホン|5本 ゴホン|6本 ロッポン|7本 ナナホン|8本 ハッポン
+9本 キュウホン|10本 ジュッポン|11本 ジュウイッポン|20本 ニジュッポン|100本 ヒャッポン|1000本 センボン
+1匹 イッピキ|3匹 サンビキ|6匹 ロッピキ|8匹 ハッピキ|10匹 ジュッピキ|1杯 イッパイ|3杯 サンバイ
+4杯 ヨンハイ|1分 イップン|2分 ニフン|3分 サンプン|4分 ヨンプン|5分 ゴフン|6分 ロップン|8分 ハップン
+10分 ジュップン|15分 ジュウゴフン|30分 サンジュップン|1回 イッカイ|3回 サンカイ|6回 ロッカイ
+8回 ハッカイ|10回 ジュッカイ|1個 イッコ|5個 ゴコ|6個 ロッコ|1階 イッカイ|3階 サンガイ|1冊 イッサツ
+8冊 ハッサツ|10冊 ジュッサツ|1歳 イッサイ|8歳 ハッサイ|20歳 ハタチ|21歳 ニジュウイッサイ
+1週間 イッシュウカン|2週間 ニシュウカン|1足 イッソク|3足 サンゾク|1頭 イットウ|1点 イッテン
+10点 ジュッテン|1人 ヒトリ|2人 フタリ|3人 サンニン|4人 ヨニン|7人 ナナニン|21人 ニジュウイチニン
+100人 ヒャクニン|1年 イチネン|4年 ヨネン|9年 キュウネン|1877年 センハッピャクナナジュウナナネン
+2024年 ニセンニジュウヨネン|1月 イチガツ|4月 シガツ|7月 シチガツ|9月 クガツ|12月 ジュウニガツ
+2日 フツカ|3日 ミッカ|4日 ヨッカ|5日 イツカ|6日 ムイカ|7日 ナノカ|8日 ヨウカ|9日 ココノカ|10日 トオカ
+11日 ジュウイチニチ|14日 ジュウヨッカ|17日 ジュウシチニチ|20日 ハツカ|24日 ニジュウヨッカ
+1日 イチニチ|1時 イチジ|4時 ヨジ|7時 シチジ|9時 クジ|3時間 サンジカン|4時間 ヨジカン|1つ ヒトツ
+2つ フタツ|3つ ミッツ|8つ ヤッツ|10つ トオ|100円 ヒャクエン|4円 ヨエン|3000円 サンゼンエン
+1,000円 センエン|1%  イチパーセント|10% ジュッパーセント|50% ゴジュッパーセント|100% ヒャクパーセント
+10パーセント ジュッパーセント|3.5% サンテンゴパーセント|1ヶ月 イッカゲツ|6ヶ月 ロッカゲツ
+10か月 ジュッカゲツ|1秒 イチビョウ|1番 イチバン|3枚 サンマイ|2倍 ニバイ|1度 イチド
+"""
+KANJI = """
+八百 ハッピャク|三百 サンビャク|六百 ロッピャク|三千 サンゼン|八千 ハッセン|千 セン|二千十九 ニセンジュウキュウ
+三万五千 サンマンゴセン|一億 イチオク|十 ジュウ|二十五 ニジュウゴ|一九九〇 センキュウヒャクキュウジュウ
+"""
+KANJI_COUNTED = """
+一 本 イッポン|三 本 サンボン|八 日 ヨウカ|二 人 フタリ|一 人 ヒトリ|四 月 シガツ|十 分 ジュップン
+三 匹 サンビキ|三 階 サンガイ|一 つ ヒトツ
+"""
+
+
+def rows(table, width=2):
+    return [tuple(cell.split()) for cell in table.replace("\n", "|").split("|") if cell.strip()]
+
+
+@pytest.mark.parametrize("text, kana", rows(ARABIC) + rows(COUNTED))
+def test_arabic_numbers_and_counters(text, kana):
+    assert read_arabic(text, 0) == (kana, len(text))
+
+
+@pytest.mark.parametrize("numeral, kana", rows(KANJI))
+def test_kanji_numerals(numeral, kana):
+    assert read_kanji_number(numeral) == kana
+
+
+@pytest.mark.parametrize("numeral, counter, kana", rows(KANJI_COUNTED))
+def test_kanji_numerals_with_counters(numeral, counter, kana):
+    assert read_kanji_number(numeral, counter) == kana
+
+
+def test_not_numerals():
+    assert kanji_number_value("一緒") is None and kanji_number_value("") is None
+    assert read_kanji_number("万万") is None
+
+
+def test_first_day_after_a_month():
+    assert read_arabic("3月1日", 2, after_month=True) == ("ツイタチ", 4)
+
+
+@pytest.mark.parametrize("spelled, pronounced", [
+    ("ジュウ", "ジュー"), ("ヨウカ", "ヨーカ"), ("トオカ", "トーカ"), ("キュウ", "キュー"), ("レイ", "レー"),
+    ("イチ", "イチ"), ("サンビャク", "サンビャク"),
+])
+def test_said(spelled, pronounced):
+    assert said(spelled) == pronounced
+
+
+@pytest.mark.parametrize("text, kana", [
+    ("DNA", "ディーエヌエー"), ("NHKで", "エヌエイチケーデ"), ("A", "エー"), ("3～5個", "サンカラゴコ"),
+    ("1877年", "センハッピャクナナジューナナネン"), ("２０２４年３月１日", "ニセンニジューヨネンサンガツツイタチ"),
+    ("A&B", "エーアンドビー"), ("1+1=2", "イチプラスイチイコールニ"), ("30℃", "サンジュード"),
+])
+def test_read_aloud_in_text(text, kana):
+    assert read_text(text, mecab="/nonexistent/mecab").kana == kana
+
+
+def test_spelling_mode_keeps_numbers_spelled():
+    assert read_text("10本", options=Options(spelling=True)).kana == "ジュッポン"
+    assert read_text("20", options=Options(spelling=True)).kana == "ニジュウ"
+
+
+def test_lowercase_latin_that_is_not_romaji_is_spelled_out_with_a_warning():
+    r = read_text("iPhone", mecab="/nonexistent/mecab")
+    assert r.kana == "アイピーエイチオーエヌイー" and r.warnings[0].word == "iPhone"
+
+
+@needs_mecab
+@pytest.mark.parametrize("text, kana", [
+    ("八百屋", "ヤオヤ"),                  # a word, not a number: the dictionary's reading stays
+    ("八百", "ハッピャク"), ("一本", "イッポン"), ("二人", "フタリ"), ("八日", "ヨーカ"), ("一人", "ヒトリ"),
+    ("四月", "シガツ"), ("一緒に", "イッショニ"),
+])
+def test_kanji_numbers_in_sentences(text, kana):
+    assert read_text(text).kana == kana
