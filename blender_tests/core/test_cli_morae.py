@@ -56,3 +56,54 @@ def test_cli_errors(argv, message):
     args = parse(*argv)
     with pytest.raises(HyojoError, match=message):
         args.run(args)
+
+
+needs_mecab = pytest.mark.skipif(__import__("shutil").which("mecab") is None, reason="needs the mecab program")
+
+
+@needs_mecab
+def test_cli_said_and_spelled(capsys):
+    for argv, expected in ((("映像",), "e e o o"), (("映像", "--spelling"), "e i o u"),
+                           (("法政", "--spelling", "--dictionary", "ipadic"), "o u e i")):
+        args = parse(*argv)
+        args.run(args)
+        assert json.loads(capsys.readouterr().out)["vowels"] == expected, argv
+
+
+@needs_mecab
+def test_cli_warns_and_strict_fails(capsys):
+    args = parse("去々年")
+    args.run(args)
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["warnings"][0]["word"] == "去々" and "'去々' at position 0" in captured.err
+    args = parse("去々年", "--strict")
+    with pytest.raises(HyojoError, match="'去々' at position 0 of '去々年'"):
+        args.run(args)
+
+
+@needs_mecab
+def test_cli_file_is_json_lines_and_fast(tmp_path, capsys):
+    import time
+    from hyojo.core.speech.reading_eval import read_corpus
+    from .speech.test_reading_eval import CORPUS
+    lines = [s.text for s in read_corpus(CORPUS, limit=200)] + ["", "アメ"]
+    path = tmp_path / "lines.txt"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    args = parse("--file", str(path))
+    t0 = time.perf_counter()
+    args.run(args)
+    seconds = time.perf_counter() - t0
+    out = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [o["line"] for o in out] == list(range(1, len(lines) + 1)) and out[-1]["vowels"] == "a e"
+    assert out[-2]["morae"] == [] and out[0]["text"] == lines[0]
+    assert len(lines) / seconds >= 50, "%.0f lines/s" % (len(lines) / seconds)
+
+
+@needs_mecab
+def test_cli_file_strict_reports_the_failing_line(tmp_path, capsys):
+    path = tmp_path / "lines.txt"
+    path.write_text("アメ\n\U00020bb7\n", encoding="utf-8")
+    args = parse("--file", str(path), "--strict")
+    args.run(args)
+    out = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert out[0]["vowels"] == "a e" and "error" in out[1] and "position 0" in out[1]["error"]

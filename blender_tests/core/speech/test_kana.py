@@ -75,7 +75,7 @@ def test_mecab_without_dictionary_says_what_to_install(tmp_path):
 def test_word_without_reading_is_named(tmp_path):
     # every dictionary this fake MeCab stands for knows no reading, so KANJIDIC reads 大学 kanji by kanji
     mecab = fake_mecab(tmp_path, "cat >/dev/null\nprintf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'")
-    with pytest.raises(HyojoError, match=r"'大学' at position 2: in no dictionary.* \(of 'ア、大学'\)"):
+    with pytest.raises(HyojoError, match=r"'大学' at position 2 of 'ア、大学': in no dictionary; write that word in kana"):
         read_text("ア、大学", mecab=mecab, options=Options(strict=True))
     r = read_text("ア、大学", mecab=mecab)
     assert r.kana == "ア、ダイガク" and [(w.word, w.start, w.end) for w in r.warnings] == [("大学", 2, 4)]
@@ -106,7 +106,7 @@ def test_mecab_spans_point_at_words():
 
 @needs_mecab
 def test_unreadable_word_is_named():
-    with pytest.raises(HyojoError, match="'\U00020bb7' at position 0: .*write that word in kana"):
+    with pytest.raises(HyojoError, match="'\U00020bb7' at position 0 of .*: cannot be read.*; write that word in kana"):
         read_text("\U00020bb7ヱ", options=Options(strict=True))  # 𠮷: a kanji no dictionary reads
     r = read_text("\U00020bb7ヱ")
     assert r.kana == " ヱ" and r.warnings[0].word == "\U00020bb7" and "skipped as a pause" in r.warnings[0].message

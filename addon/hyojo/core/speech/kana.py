@@ -226,7 +226,8 @@ class _Plan:
         """A fallback for text[a:b]: an error when strict, else a warning kept with the reading."""
         warning = ReadingWarning(self.text[a:b], a, b, message)
         if self.options.strict:
-            raise HyojoError("%s (of %r)" % (warning, self.text))
+            raise HyojoError("%r at position %d of %r: %s; write that word in kana, or read without strict "
+                             "mode for a fallback" % (warning.word, a, self.text, message.split(";")[0]))
         self.warnings.append(warning)
 
     def kana(self, spelled):
@@ -356,6 +357,17 @@ SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "�
 NANI_BEFORE = ("も", "か", "が", "を", "に")
 
 
+def _context_readings(words):
+    """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
+    particle is ナニ; 日 after a weekday (日曜 日, cut in two by UniDic) is ビ."""
+    for k, w in enumerate(words):
+        nxt = words[k + 1].surface if k + 1 < len(words) else ""
+        if w.surface == "何" and nxt in NANI_BEFORE:
+            w.said = w.spelled = "ナニ"
+        elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":
+            w.said = w.spelled = "ビ"
+
+
 def _word_kana(word, spelling):
     if spelling:
         return _merge_reading(word.spelled, word.said)
@@ -419,9 +431,7 @@ def _read_kanji_runs(plans, options):
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
     for words in results:
-        for k, w in enumerate(words[:-1]):
-            if w.surface == "何" and words[k + 1].surface in NANI_BEFORE:
-                w.said = "ナニ"
+        _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
             words = [w if w.pos.startswith("助詞") else dictionaries.Word(w.surface, "", "", w.pos) for w in words]

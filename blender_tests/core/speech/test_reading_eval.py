@@ -1,0 +1,35 @@
+"""hyojo.core.speech.reading_eval: reading as said, scored on 100 JSUT basic5000 sentences with their
+official kana (the whole 4000 run in `make bench-reading`)."""
+import os
+import shutil
+
+import pytest
+
+from hyojo.core.speech.kana import Options
+from hyojo.core.speech.morae import segment
+from hyojo.core.speech.reading_eval import read_corpus, score, tokens
+
+CORPUS = os.path.join(os.path.dirname(__file__), "..", "..", "data", "jsut_basic5000", "basic5000_kana.tsv")
+needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not os.path.exists("/var/lib/mecab/dic/unidic/sys.dic"),
+                                  reason="needs mecab and unidic-mecab")
+
+
+def test_notation_is_normalised():
+    assert [t for t, _ in tokens(segment("カアヲヅヂ"))] == [t for t, _ in tokens(segment("カーオズジ"))]
+    assert [t for t, _ in tokens(segment("エイ"))] != [t for t, _ in tokens(segment("エー"))]
+    assert [c for _, c in tokens(segment("サンポ、ア"))] == [False, True, True, False]
+
+
+def test_corpus_reads_with_prosody_marks_removed():
+    sentences = read_corpus(CORPUS, limit=2)
+    assert sentences[0].key == "BASIC5000_0001" and sentences[0].kana == "ミズヲマレーシアカラカワナクテワナラナイノデス"
+
+
+@needs_unidic
+def test_first_hundred_sentences():
+    # floors a little under the measured figures (docs/speech.md), so a regression fails
+    result = score(read_corpus(CORPUS, limit=100), Options()).to_dict()
+    assert result["refused"] == 0
+    assert result["mora_error_rate"] <= 0.02, result
+    assert result["sentence_accuracy"] >= 0.75, result
+    assert result["closure_recall"] >= 0.97 and result["closure_precision"] >= 0.95, result
