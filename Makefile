@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy bench-reading clean
 
 all: build
 
@@ -77,6 +77,11 @@ bench: build
 # End to end from 320 raw scans (about 12 minutes on 2 cores), kept out of `make bench`.
 bench-scan-model: build
 	$(PYTHON) bench/bench_scan_model.py --write-docs
+
+# Reading as said on the 4000 JSUT basic5000 sentences of the test data (about a minute);
+# the tests score the first 100.
+bench-reading: deps
+	$(PYTHON) bench/bench_reading.py --write-docs
 
 # Registration against the ground truth and the models it gives (12 subjects, about 45 minutes),
 # then how much a shape prior has to span (6 neutrals, 4 minutes).

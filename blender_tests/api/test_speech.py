@@ -34,7 +34,8 @@ def curves(action):
 @pytest.mark.parametrize("word, vowels, closures", PAPER_WORDS)
 def test_paper_words_on_the_timeline(face, word, vowels, closures):
     import hyojo.api as api
-    result = api.animate_text(face, word, start_frame=100)
+    # the paper spells its words as kana write them (映像 e i o u): spelling mode
+    result = api.animate_text(face, word, start_frame=100, spelling=True)
     action = bpy.data.actions[result["action"]]
     frames, weights = curves(action)
     assert np.all(weights.sum(axis=1) <= 1.0 + 1e-6) and np.all(weights >= -1e-6)
@@ -133,7 +134,8 @@ def test_script_lines_and_errors(face, tmp_path):
     script.write_text("# a clip\n0.5 だいがく\nアメリカ [smile 0.5]\nbad☃line\n10 ソビエト [rate 8]\n", encoding="utf-8")
     results = api.animate_script(face, str(script), start_frame=1000)
     assert [r["line"] for r in results] == [2, 3, 4, 5]
-    assert "error" in results[2] and "☃" in results[2]["error"]
+    # a character that cannot be said no longer refuses its line: a pause and a warning naming it
+    assert "error" not in results[2] and any("'☃' at position 3" in w for w in results[2]["warnings"])
     assert results[0]["start_frame"] == 1000 + 12 and results[3]["start_frame"] == 1000 + 240
     assert results[1]["start_frame"] > results[0]["end_frame"]
     frames, weights = curves(bpy.data.actions[results[1]["action"]])
@@ -145,6 +147,16 @@ def test_script_lines_and_errors(face, tmp_path):
     results = api.animate_script(face, str(srt), start_frame=2000)
     assert [r["start_frame"] for r in results] == [2024, 2072]
     assert results[0]["end_frame"] <= 2000 + 1.6 * 24 + 1
+
+
+def test_reading_warnings_and_spelling(face):
+    import hyojo.api as api
+    result = api.animate_text(face, "去々年", start_frame=4000)
+    assert result["morae"] > 0 and "'去々' at position 0" in result["warnings"][0]
+    said = api.animate_text(face, "映像", start_frame=4100)
+    spelled = api.animate_text(face, "映像", start_frame=4200, spelling=True)
+    assert said["warnings"] == [] and [k for _, k in said["mora_frames"]] == ["エ", "ー", "ゾ", "ー"]
+    assert [k for _, k in spelled["mora_frames"]] == ["エ", "イ", "ゾ", "ウ"]
 
 
 def test_baked_speech_matches_the_generated_sequence(face):

@@ -108,14 +108,19 @@ def animate_expression(obj, expression, hold_seconds=1.0, start_frame=1, easing=
 
 
 def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None,
-                 bake=False, model=None, strengths=None):
-    """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`."""
+                 bake=False, model=None, strengths=None, spelling=False):
+    """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`.
+    Kanji are read as said unless `spelling`; the result's "warnings" name words read by a fallback."""
     from ..core.speech.morae import text_to_morae
     from ..core.speech.mouth_plan import LEAD_SECONDS
     from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
-    timeline = plan_timing(text_to_morae(text), rate=rate or MORAE_PER_SECOND_DEFAULT, fps=_scene_fps(),
-                           start=LEAD_SECONDS)
-    return animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake, model, strengths)
+    warnings = []
+    timeline = plan_timing(text_to_morae(text, spelling=spelling, warnings=warnings),
+                           rate=rate or MORAE_PER_SECOND_DEFAULT, fps=_scene_fps(), start=LEAD_SECONDS)
+    result = animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake, model,
+                              strengths)
+    result["warnings"] = [str(w) for w in warnings]
+    return result
 
 
 def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):
@@ -132,13 +137,19 @@ def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smi
     return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav)
 
 
-def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
+def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, spelling=False):
     """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
-    A line that fails is reported with its line number and the rest go on."""
+    A line that fails is reported with its line number and the rest go on. All lines are read in
+    one batch (one MeCab start); words read by a fallback are in each result's "warnings"."""
+    from ..core.speech.kana import Options
+    from ..core.speech.morae import texts_to_morae
     from ..core.speech.script import GAP_SECONDS, read_script
     fps = _scene_fps()
+    utterances = read_script(bpy_path(path))
+    spoken = [u for u in utterances if not u.expression]
+    read = dict(zip(map(id, spoken), texts_to_morae([u.text for u in spoken], Options(spelling=spelling))))
     results, t = [], 0.0
-    for u in read_script(bpy_path(path)):
+    for u in utterances:
         start = u.start if u.start is not None else t
         try:
             if u.expression:
@@ -146,7 +157,9 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
                                             easing, a, naming)
                 end = start + u.hold + 2 * EXPRESSION_RAMP_SECONDS
             else:
-                result, end = _script_utterance(obj, u, start, start_frame, fps, easing, a, naming)
+                morae, warnings = read[id(u)]
+                result, end = _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming)
+                result["warnings"] = [str(w) for w in warnings]
         except HyojoError as error:
             results.append({"line": u.line, "text": u.text, "error": str(error)})
             continue
@@ -156,13 +169,11 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None):
     return results
 
 
-def _script_utterance(obj, u, start, start_frame, fps, easing, a, naming):
-    """One spoken script line from `start` seconds; returns (result, end in seconds). An SRT line
-    is spoken faster when needed, so it fits into its subtitle's interval."""
-    from ..core.speech.morae import text_to_morae
+def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming):
+    """One spoken script line (read into `morae`) from `start` seconds; returns (result, end in
+    seconds). An SRT line is spoken faster when needed, so it fits into its subtitle's interval."""
     from ..core.speech.mouth_plan import LEAD_SECONDS, TAIL_SECONDS
     from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
-    morae = text_to_morae(u.text)
     rate = u.rate or MORAE_PER_SECOND_DEFAULT
     if u.end is not None and any(m.kind != "pause" for m in morae):
         room = u.end - start - LEAD_SECONDS - TAIL_SECONDS

@@ -15,11 +15,14 @@ class HYOJO_OT_animate_speech(FaceOperator):
         options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming)
         sound = s.audio_file or None
         try:
+            s.reading_warnings = ""
             if s.source == "SCRIPT":
-                return self._report_script(api.animate_script(obj, s.timing_file, s.start_frame, **options))
+                return self._report_script(s, api.animate_script(obj, s.timing_file, s.start_frame,
+                                                                 spelling=s.spelling, **options))
             if s.source == "TEXT":
                 result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound,
-                                          **options)
+                                          spelling=s.spelling, **options)
+                self._report_warnings(s, result["warnings"])
             elif s.source == "VOICEVOX":
                 result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
                                               **options)
@@ -32,7 +35,14 @@ class HYOJO_OT_animate_speech(FaceOperator):
                                                                  result["end_frame"]))
         return {"FINISHED"}
 
-    def _report_script(self, results):
+    def _report_warnings(self, s, warnings):
+        """Words read by a fallback: reported, and kept for the panel to show."""
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        s.reading_warnings = "\n".join(warnings)
+
+    def _report_script(self, s, results):
+        self._report_warnings(s, ["line %d: %s" % (r["line"], w) for r in results for w in r.get("warnings", [])])
         failed = [r for r in results if "error" in r]
         for r in failed:
             self.report({"WARNING"}, "line %d: %s" % (r["line"], r["error"]))

@@ -23,4 +23,11 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.prop(s, "start_frame")
         row.prop(s, "easing_a")
+        if s.source in ("TEXT", "SCRIPT"):
+            layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")
+        if s.reading_warnings:
+            # words read by a fallback (or skipped): the user may want to write them in kana
+            box = layout.box()
+            for line in s.reading_warnings.splitlines():
+                box.label(text=line, icon="ERROR")

@@ -22,3 +22,8 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
                                           description="VOICEVOX query JSON, .lab file, or script")
     audio_file: bpy.props.StringProperty(name="Audio", subtype="FILE_PATH",
                                          description="WAV to add as a sound strip at the start frame")
+    spelling: bpy.props.BoolProperty(name="As Spelled", default=False,
+                                     description="Read kanji as their kana are written (映像 e i o u, as the paper "
+                                                 "spells its words) instead of as said (e e o o)")
+    # The last Animate's reading warnings, one per line, shown in the panel until the next run.
+    reading_warnings: bpy.props.StringProperty(name="Reading Warnings", default="")
