@@ -233,10 +233,20 @@ WORDS = [  # text, vowels ("-" for ン and ッ), closures
 
 @pytest.mark.parametrize("text, vowels, closures", WORDS, ids=[w[0] for w in WORDS])
 def test_words(text, vowels, closures):
-    morae = [m for m in text_to_morae(text) if not m.is_pause]
+    # the kana chart as written (spelling): がっこう o u; as said it is o o (test below)
+    morae = [m for m in text_to_morae(text, spelling=True) if not m.is_pause]
     got = "".join(m.vowel if m.kind in ("cv", "vowel", "long") else "-" for m in morae)
     assert got == vowels, (text, [(m.text, m.kind, m.vowel) for m in morae])
     assert sum(m.bilabial_closure for m in morae) == closures, (text, [(m.text, m.bilabial_closure) for m in morae])
+
+
+@needs_mecab
+@pytest.mark.parametrize("text, said", [
+    ("がっこう", "ガッコー"), ("とうきょう", "トーキョー"), ("そうだ", "ソーダ"), ("おもう", "オモウ"),
+    ("ガッコウ", "ガッコウ"),  # katakana is read as written
+])
+def test_hiragana_long_vowels_as_said(text, said):
+    assert "".join(m.text for m in text_to_morae(text)) == said
 
 
 @pytest.mark.parametrize("text, where", [("か☃き", "☃"), ("abc", "'abc' at position 0"), ("qx", "q")])

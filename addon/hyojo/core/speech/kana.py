@@ -5,8 +5,9 @@ Every katakana character that comes out remembers which characters of the input 
 character this module does not read are passed through unchanged; ``morae.segment`` decides
 what they mean (a pause, or an error that names the character and its position).
 
-MeCab is only started when the text holds kanji; kana and romaji are read here in Python, as
-written: the user chose that spelling. Kanji are read as said (the dictionary's pronunciation:
+MeCab is started for kanji, and for hiragana that may hold a particle or a spelled-out long vowel
+(kana alone never needs it: without MeCab they are read as written); romaji and katakana are read
+here in Python, as written: the user chose that spelling. Kanji are read as said (the dictionary's pronunciation:
 映像 エーゾー, the particle は ワ) unless ``spelling`` asks for the kana as written (エイゾウ).
 Numbers, capital letters and symbols are read aloud (numbers.py). A word no dictionary knows
 falls back to another dictionary, then to per-kanji readings, then to a pause, each time with a
@@ -217,8 +218,9 @@ class _Plan:
         self.norm, self.spans = _normalize(text)
         self.pieces = {}   # start index in norm -> (Reading, end index in norm)
         self.kanji_runs = []  # (start, run, spans)
-        # kana that may hold the particles は へ (キツネは): MeCab tells the particle from the
-        # syllable (はな); only its particles are taken, the rest stays as the user spelled it
+        # kana that may hold the particles は へ (キツネは) or a long vowel spelled out in hiragana
+        # (そう): MeCab tells the particle from the syllable (はな) and ソー from オモウ; only those
+        # readings are taken, the rest stays as the user spelled it
         self.particle_runs = []
         self.warnings = []
 
@@ -247,7 +249,7 @@ def _plan_text(text, options):
                 j += 1
             if any(is_kanji(ch) for ch in norm[i:j]):
                 plan.kanji_runs.append((i, norm[i:j], spans[i:j]))
-            elif not options.spelling and _may_hold_particle(norm, i, j):
+            elif not options.spelling and (_may_hold_particle(norm, i, j) or _has_long_vowel_spelling(norm[i:j])):
                 plan.particle_runs.append((i, norm[i:j], spans[i:j]))
             i = j
         elif "0" <= c <= "9":
@@ -265,6 +267,17 @@ def _plan_text(text, options):
         else:
             i += 1
     return plan
+
+
+def _has_long_vowel_spelling(run):
+    """Hiragana where a vowel may be written for a long one (そう, どう, とうきょう)."""
+    return any(c in "うい" and k > 0 for k, c in enumerate(run)) and any("\u3041" <= c <= "\u3096" for c in run)
+
+
+def _only_longer(written, said):
+    """Whether the pronunciation only holds vowels the kana spell out (ソウ -> ソー)."""
+    return len(written) == len(said) and "ー" in said and all(
+        w == s or (s == "ー" and w in "ウイオエ") for w, s in zip(written, said))
 
 
 def _may_hold_particle(norm, i, j):
@@ -434,7 +447,8 @@ def _read_kanji_runs(plans, options):
         _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
-            words = [w if w.pos.startswith("助詞") else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
+            words = [w if w.pos.startswith("助詞") or _only_longer(to_katakana(w.surface), w.said)
+                     else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
 
 
