@@ -5,12 +5,13 @@ import shutil
 
 import pytest
 
+from hyojo.core.speech.dictionary import BY_NAME
 from hyojo.core.speech.kana import Options
 from hyojo.core.speech.morae import segment
 from hyojo.core.speech.reading_eval import read_corpus, score, tokens
 
 CORPUS = os.path.join(os.path.dirname(__file__), "..", "..", "data", "jsut_basic5000", "basic5000_kana.tsv")
-needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not os.path.exists("/var/lib/mecab/dic/unidic/sys.dic"),
+needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["unidic"].installed(),
                                   reason="needs mecab and unidic-mecab")
 
 

@@ -8,7 +8,6 @@ on the JSUT basic5000 kana (docs/speech.md): UniDic reads the most sentences as 
 import os
 import subprocess
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
 
 from ..errors import HyojoError
 
