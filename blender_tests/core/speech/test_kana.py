@@ -122,3 +122,24 @@ def test_fallbacks_never_refuse(text, kana, word):
     if kana is not None:
         assert r.kana == kana
     assert [w.word for w in r.warnings][:1] == ([word] if word else [w.word for w in r.warnings][:1])
+
+
+def test_hiragana_particles_without_mecab_are_read_as_written():
+    # kana alone never needs MeCab: without it は stays ハ and う stays ウ, and nothing fails
+    assert read_text("わたしは、がっこう", mecab="/nonexistent/mecab").kana == "ワタシハ、ガッコウ"
+
+
+@needs_mecab
+def test_a_batch_reads_like_single_texts():
+    from hyojo.core.speech.kana import read_texts
+    texts = ["映像", "キツネは、穴へ", "1877年", "去々年", "アメ"]
+    batch = read_texts(texts)
+    for text, reading in zip(texts, batch):
+        single = read_text(text)
+        assert (reading.kana, reading.spans, reading.warnings) == (single.kana, single.spans, single.warnings)
+    assert batch[1].kana == "キツネワ、アナエ"
+
+
+def test_unknown_dictionary_is_named():
+    with pytest.raises(HyojoError, match="unknown dictionary 'juman'; choose one of unidic"):
+        read_text("大学", options=Options(dictionary="juman"))
