@@ -79,6 +79,10 @@ def test_not_numerals():
     assert read_kanji_number("万万") is None
 
 
+def test_fractions():
+    assert read_arabic("3分の1", 0) == ("サンブン", 2) and read_arabic("4分の3", 0) == ("ヨンブン", 2)
+
+
 def test_first_day_after_a_month():
     assert read_arabic("3月1日", 2, after_month=True) == ("ツイタチ", 4)
 
@@ -114,7 +118,7 @@ def test_lowercase_latin_that_is_not_romaji_is_spelled_out_with_a_warning():
 @pytest.mark.parametrize("text, kana", [
     ("八百屋", "ヤオヤ"),                  # a word, not a number: the dictionary's reading stays
     ("八百", "ハッピャク"), ("一本", "イッポン"), ("二人", "フタリ"), ("八日", "ヨーカ"), ("一人", "ヒトリ"),
-    ("四月", "シガツ"), ("一緒に", "イッショニ"), ("日曜日に", "ニチヨービニ"), ("何も", "ナニモ"), ("何の", "ナンノ"),
+    ("四月", "シガツ"), ("一緒に", "イッショニ"), ("日曜日に", "ニチヨービニ"), ("三分の一", "サンブンノイチ"), ("日本語", "ニホンゴ"), ("何も", "ナニモ"), ("何の", "ナンノ"),
 ])
 def test_kanji_numbers_in_sentences(text, kana):
     assert read_text(text).kana == kana

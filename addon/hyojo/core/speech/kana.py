@@ -339,7 +339,11 @@ def _merge_numerals(words, dic):
             out.append(words[k])
             k += 1
             continue
-        kana = numbers.read_kanji_number(numeral, counter, after_month)
+        if counter == "分" and j + 1 < len(words) and words[j + 1].surface == "の" \
+                and numbers.kanji_number_value(numeral) is not None:
+            kana = numbers.fraction_kana(numbers.kanji_number_value(numeral))
+        else:
+            kana = numbers.read_kanji_number(numeral, counter, after_month)
         end = j + (1 if counter else 0)
         if kana is None:
             out.extend(words[k:end])
@@ -368,15 +372,21 @@ def _join_unknown(words):
 SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー"}
 # 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
 NANI_BEFORE = ("も", "か", "が", "を", "に")
+# 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
+# (日本人 ニホンジン, 日本語 ニホンゴ, 日本酒 ニホンシュ).
+NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化")
 
 
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
-    particle is ナニ; 日 after a weekday (日曜 日, cut in two by UniDic) is ビ."""
+    particle is ナニ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日, cut in two by
+    UniDic) is ビ."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
             w.said = w.spelled = "ナニ"
+        elif w.surface == "日本" and nxt in NIHON_BEFORE:
+            w.said = w.spelled = "ニホン"
         elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":
             w.said = w.spelled = "ビ"
 

@@ -9,7 +9,7 @@ The readings follow the standard tables of Japanese counters and their sound cha
     and 4月 is シガツ;
   * 一人 二人 are ヒトリ フタリ; days of the month 2-10, 14, 20 and 24 have native readings
     (フツカ ... トオカ, ジュウヨッカ, ハツカ); 一日 is ツイタチ after a month, イチニチ otherwise;
-    20歳 is ハタチ; 1-10 つ are ヒトツ ... トオ;
+    20歳 is ハタチ; 1-10 つ are ヒトツ ... トオ; 分 before の is a fraction, ブン (三分の一 サンブンノイチ);
   * in the number itself 300 600 800 are サンビャク ロッピャク ハッピャク, 3000 8000 are
     サンゼン ハッセン, 1000 alone is セン but 1000万 is イッセンマン, 1兆 is イッチョウ.
 Readings are spelled (ジュウ, ヨウカ); ``said`` turns them into the pronunciation (ジュー, ヨーカ).
@@ -205,9 +205,16 @@ def read_arabic(text, at, after_month=False):
     if m.group().startswith("0") and len(m.group()) > 1:
         return "".join(DIGITS[int(d)] for d in m.group()), end  # 007, phone numbers: digit by digit
     counter = _counter_at(text, end)
+    if counter == "分" and text[end + 1:end + 2] == "の":
+        return fraction_kana(value), end + 1
     if counter:
         return _counted(value, counter, after_month), end + len(counter)
     return number_kana(value), end
+
+
+def fraction_kana(n):
+    """n分 as the denominator of a fraction (三分の一): ブン, with no sound change (サンブン)."""
+    return number_kana(n) + "ブン"
 
 
 def _arabic_value(digits):
