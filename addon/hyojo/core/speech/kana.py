@@ -379,12 +379,14 @@ NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "
 
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
-    particle is ナニ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日, cut in two by
+    particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日, cut in two by
     UniDic) is ビ."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
             w.said = w.spelled = "ナニ"
+        elif w.surface == "他" and nxt == "の":
+            w.said = w.spelled = "ホカ"
         elif w.surface == "日本" and nxt in NIHON_BEFORE:
             w.said = w.spelled = "ニホン"
         elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":
@@ -458,6 +460,7 @@ def _read_kanji_runs(plans, options):
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
             words = [w if w.pos.startswith("助詞") or _only_longer(to_katakana(w.surface), w.said)
+                     or w.surface in SAID_AS
                      else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
 

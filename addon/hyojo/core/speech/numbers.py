@@ -5,7 +5,8 @@ The readings follow the standard tables of Japanese counters and their sound cha
   * a counter starting with k, s, t or h geminates after 1, 6, 8, 10 and 100 (イッコ, ロッカイ,
     ハッサイ, ジュッテン, ヒャッポン); h becomes p after the geminate, and b after 3 and after
     千/万 or 何 (サンボン, センボン); 分 is p after 3 and 4 as well (サンプン, ヨンプン);
-  * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ and 9 ク before 時 月 日 (シチジ, クガツ),
+  * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ before 時 月 and 9 ク before 時 月 日
+    (シチジ, クガツ, ジュウクニチ),
     and 4月 is シガツ;
   * 一人 二人 are ヒトリ フタリ; days of the month 2-10, 14, 20 and 24 have native readings
     (フツカ ... トオカ, ジュウヨッカ, ハツカ); 一日 is ツイタチ after a month, イチニチ otherwise;
@@ -49,7 +50,8 @@ COUNTERS = {
 LONGEST_COUNTER = max(len(c) for c in COUNTERS)
 # 4 and 7 and 9 before these counters
 FOUR_YO = ("人", "年", "時", "円", "時間", "年間", "人目")
-SEVEN_SHICHI = ("時", "月", "時間", "日")
+# 17日 27日 are シチニチ in the dictionaries but ナナニチ in JSUT's recordings, so 日 is not here
+SEVEN_SHICHI = ("時", "月", "時間")
 NINE_KU = ("時", "月", "時間", "日")
 NATIVE_DAYS = {2: "フツカ", 3: "ミッカ", 4: "ヨッカ", 5: "イツカ", 6: "ムイカ", 7: "ナノカ", 8: "ヨウカ",
                9: "ココノカ", 10: "トオカ", 14: "ジュウヨッカ", 20: "ハツカ", 24: "ニジュウヨッカ"}
