@@ -379,8 +379,8 @@ NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "
 
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
-    particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日, cut in two by
-    UniDic) is ビ."""
+    particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
+    cut in two by UniDic) is ビ."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
