@@ -88,6 +88,8 @@ def test_word_without_reading_is_named(tmp_path):
     # particles are read as said in both modes: は -> ワ, へ -> エ, を -> オ; okurigana give MeCab its context
     ("東京へ行った", "トウキョウエイッタ", "トーキョーエイッタ"), ("今日は", "キョウワ", "キョーワ"),
     ("映画を観光", "エイガオカンコウ", "エーガオカンコー"), ("クリスは来た", "クリスワキタ", "クリスワキタ"),
+    # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
+    ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

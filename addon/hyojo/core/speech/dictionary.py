@@ -29,6 +29,7 @@ class Dictionary:
     said: int      # feature index of the pronunciation (映像 エーゾー, particle は ワ)
     numeral: str   # part of speech (first two fields) of numerals
     counter: str   # part of speech prefix of counters
+    initial: int = -1  # feature index of the initial's form (UniDic iForm: 濁音形 for 川 ガワ), -1: none
 
     @property
     def path(self):
@@ -39,7 +40,7 @@ class Dictionary:
 
 
 DICTIONARIES = (
-    Dictionary("unidic", "unidic-mecab", "unidic", 20, 9, "名詞,数詞", "接尾辞,名詞的,助数詞"),
+    Dictionary("unidic", "unidic-mecab", "unidic", 20, 9, "名詞,数詞", "接尾辞,名詞的,助数詞", 14),
     Dictionary("naist-jdic", "mecab-naist-jdic", "naist-jdic", 7, 8, "名詞,数", "名詞,接尾,助数詞"),
     Dictionary("ipadic", "mecab-ipadic-utf8", "ipadic-utf8", 7, 8, "名詞,数", "名詞,接尾,助数詞"),
 )
@@ -55,6 +56,7 @@ class Word:
     spelled: str
     said: str
     pos: str
+    initial: str = ""  # how the first kana is changed: 濁音形 (voiced, as in a compound), 半濁音形, or ''
 
 
 def installed_dictionaries():
@@ -88,8 +90,9 @@ def _parse(lines, dictionary):
             continue
         fields = line.split("\t")
         surface, pos = fields[0], fields[1] if len(fields) > 1 else ""
-        spelled, said = ((_to_katakana(f) if f not in ("*", "") else "") for f in (fields + ["", "", ""])[2:4])
-        words.append(Word(surface, spelled, said or spelled, pos))
+        fields += ["", "", ""]
+        spelled, said = ((_to_katakana(f) if f not in ("*", "") else "") for f in fields[2:4])
+        words.append(Word(surface, spelled, said or spelled, pos, fields[4]))
     return out
 
 
@@ -98,7 +101,8 @@ def run(sentences, dictionary=None, mecab=None):
     command = [mecab or MECAB]
     if dictionary is not None:
         command += ["-d", dictionary.path]
-        fields = "%%m\\t%%f[0],%%f[1],%%f[2]\\t%%f[%d]\\t%%f[%d]\\n" % (dictionary.spelled, dictionary.said)
+        fields = "%%m\\t%%f[0],%%f[1],%%f[2]\\t%%f[%d]\\t%%f[%d]" % (dictionary.spelled, dictionary.said)
+        fields += ("\\t%%f[%d]\\n" % dictionary.initial) if dictionary.initial >= 0 else "\\n"
     else:
         fields = "%m\\t%f[0],%f[1],%f[2]\\t%f[7]\\t%f[8]\\n"
     # -O "": the dictionary's own output-format-type (UniDic sets one) would override -F

@@ -377,6 +377,20 @@ NANI_BEFORE = ("も", "か", "が", "を", "に")
 NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化")
 
 
+UNVOICED = str.maketrans("ガギグゲゴザジズゼゾダヂヅデドバビブベボパピプペポ", "カキクケコサシスセソタチツテトハヒフヘホハヒフヘホ")
+# After these (or at the start of a run) no word is the second half of a compound
+NOT_COMPOUNDING = ("助詞", "助動詞", "補助記号", "接続詞", "感動詞")
+
+
+def _unvoice_word_starts(words):
+    """UniDic sometimes picks the voiced form a word takes inside a compound (川 ガワ, as in 小川)
+    where nothing precedes it to compound with: at the start of a run or after a particle, the
+    first kana is unvoiced again (川に カワニ)."""
+    for k, w in enumerate(words):
+        if w.initial in ("濁音形", "半濁音形") and (k == 0 or words[k - 1].pos.startswith(NOT_COMPOUNDING)):
+            w.spelled, w.said = (r[:1].translate(UNVOICED) + r[1:] for r in (w.spelled, w.said))
+
+
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
@@ -456,6 +470,7 @@ def _read_kanji_runs(plans, options):
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
     for words in results:
+        _unvoice_word_starts(words)
         _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
