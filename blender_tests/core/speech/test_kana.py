@@ -90,6 +90,7 @@ def test_word_without_reading_is_named(tmp_path):
     ("映画を観光", "エイガオカンコウ", "エーガオカンコー"), ("クリスは来た", "クリスワキタ", "クリスワキタ"),
     # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
     ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"),
+    ("ついタバコを吸う", "ツイタバコオスウ", "ツイタバコオスウ"),  # kana say their own voicing
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

@@ -387,7 +387,9 @@ def _unvoice_word_starts(words):
     where nothing precedes it to compound with: at the start of a run or after a particle, the
     first kana is unvoiced again (川に カワニ)."""
     for k, w in enumerate(words):
-        if w.initial in ("濁音形", "半濁音形") and (k == 0 or words[k - 1].pos.startswith(NOT_COMPOUNDING)):
+        # only kanji: written kana already say whether they are voiced (タ|バコ is a mis-cut タバコ)
+        if w.initial in ("濁音形", "半濁音形") and is_kanji(w.surface[0]) \
+                and (k == 0 or words[k - 1].pos.startswith(NOT_COMPOUNDING)):
             w.spelled, w.said = (r[:1].translate(UNVOICED) + r[1:] for r in (w.spelled, w.said))
 
 
