@@ -333,7 +333,7 @@ def _merge_numerals(words, dic):
             k += 1
             continue
         numeral = "".join(w.surface for w in words[k:j])
-        counter = words[j].surface if j < len(words) and words[j].surface in numbers.COUNTERS else None
+        counter = _counter_after(words, j, numeral)
         after_month = bool(out) and out[-1].surface.endswith("月")
         if j - k == 1 and counter is None:
             out.append(words[k])
@@ -351,6 +351,33 @@ def _merge_numerals(words, dic):
             out.append(dictionaries.Word(numeral + (counter or ""), kana, numbers.said(kana), "名詞,数"))
         k = end
     return out
+
+
+# 十分 before these is the adjective "enough" (ジュウブン), not ten minutes
+ENOUGH_BEFORE = ("に", "な", "だ", "で", "です", "では", "だっ")
+# a numeral read before these keeps its full form (一次 イチジ, not UniDic's イッジ): only
+# k s t h p geminate
+GEMINATING = "カキクケコサシスセソタチツテトハヒフヘホパピプペポ"
+FULL_FORM = {"イッ": "イチ", "ロッ": "ロク", "ハッ": "ハチ", "ジュッ": "ジュウ", "ヒャッ": "ヒャク"}
+
+
+def _counter_after(words, j, numeral):
+    """The counter of COUNTERS that follows a numeral at words[j], or None: not 分 in 十分に
+    (enough)."""
+    if j >= len(words) or words[j].surface not in numbers.COUNTERS:
+        return None
+    nxt = words[j + 1].surface if j + 1 < len(words) else ""
+    if words[j].surface == "分" and numeral == "十" and nxt in ENOUGH_BEFORE:
+        return None
+    return words[j].surface
+
+
+def _full_numerals(words):
+    """UniDic's geminate numeral forms (イッ) before a word that does not start with k s t h p."""
+    for k, w in enumerate(words[:-1]):
+        following = words[k + 1].said[:1]
+        if w.pos.startswith("名詞,数") and w.said in FULL_FORM and following and following not in GEMINATING:
+            w.said = w.spelled = FULL_FORM[w.said]
 
 
 def _join_unknown(words):
@@ -472,6 +499,7 @@ def _read_kanji_runs(plans, options):
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
     for words in results:
+        _full_numerals(words)
         _unvoice_word_starts(words)
         _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):

@@ -2,8 +2,8 @@
 
 The readings follow the standard tables of Japanese counters and their sound changes (the NHK
 日本語発音アクセント新辞典 appendix on 助数詞, and the same rules as taught in Japanese grammars):
-  * a counter starting with k, s, t or h geminates after 1, 6, 8, 10 and 100 (イッコ, ロッカイ,
-    ハッサイ, ジュッテン, ヒャッポン); h becomes p after the geminate, and b after 3 and after
+  * a counter starting with k, s, t or h geminates after 1, 8, 10 and 100, and after 6 before k
+    and h (イッコ, ロッカイ, ハッサイ, ジュッテン, ヒャッポン, but ロクサイ); h becomes p after the geminate, and b after 3 and after
     千/万 or 何 (サンボン, センボン); 分 is p after 3 and 4 as well (サンプン, ヨンプン);
   * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ before 時 月 and 9 ク before 時 月 日
     (シチジ, クガツ, ジュウクニチ),
@@ -147,8 +147,8 @@ def _counted(n, counter, after_month=False):
             digit = "シチ"
         elif last == 9 and counter in NINE_KU:
             digit = "ク"
-        if row and row != "p" and last in GEMINATE:
-            digit = GEMINATE[last]
+        if row and row != "p" and last in GEMINATE and (last != 6 or row in "kh"):
+            digit = GEMINATE[last]  # 6 only before k and h: ロッカイ ロッポン, but ロクサイ ロクテン
         number = head + digit
     else:
         number = number_kana(n, last_geminates=bool(row) and (last == 10 or last == 100 and row != "p"))
