@@ -196,7 +196,7 @@ def read_arabic(text, at, after_month=False):
     m = NUMBER.match(text, at)
     value = _arabic_value(m.group())
     end = m.end()
-    if end + 1 < len(text) + 1 and text[end:end + 1] == "." and end + 1 < len(text) and text[end + 1].isdigit():
+    if text[end:end + 1] == "." and text[end + 1:end + 2].isdigit():
         fraction = re.match(r"\d+", text[end + 1:]).group()
         kana = number_kana(value) + "テン" + "".join(DIGITS[int(d)] for d in fraction)
         end += 1 + len(fraction)
