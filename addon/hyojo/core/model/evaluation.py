@@ -91,11 +91,12 @@ def _dtw(a, b):
 
 
 def word_tracks(fps=24):
-    """The speech plan's per-frame key weights (frames x 7) for each paper word."""
+    """The speech plan's per-frame key weights (frames x 7) for each paper word, read as the paper
+    spells them (映像 e i o u), so the evaluation repeats the paper's."""
     from ..speech.morae import text_to_morae
     from ..speech.mouth_plan import LEAD_SECONDS, mouth_track
     from ..speech.timing import plan_timing
-    return [mouth_track(plan_timing(text_to_morae(w), fps=fps, start=LEAD_SECONDS)).weights for w in PAPER_WORDS]
+    return [mouth_track(plan_timing(text_to_morae(w, spelling=True), fps=fps, start=LEAD_SECONDS)).weights for w in PAPER_WORDS]
 
 
 def evaluate(db, methods=("rbf", "linear", "lda"), strengths=(0.0, 0.5, 1.0, 2.0), words=True, progress=None,
