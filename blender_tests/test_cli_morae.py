@@ -85,7 +85,7 @@ def test_cli_warns_and_strict_fails(capsys):
 def test_cli_file_is_json_lines_and_fast(tmp_path, capsys):
     import time
     from hyojo.core.speech.reading_eval import read_corpus
-    from .speech.test_reading_eval import CORPUS
+    from core.speech.test_reading_eval import CORPUS
     lines = [s.text for s in read_corpus(CORPUS, limit=200)] + ["", "アメ"]
     path = tmp_path / "lines.txt"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -2,25 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "hyojo/atomic_file.hpp"
 #include "hyojo/error.hpp"
+#include "test_files.hpp"
 
 using namespace hyojo;
-
-namespace {
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
+using hyojo::test::read_all;
 
 TEST(AtomicFile, ReplacesTheWholeFileOrNothing) {
   const std::string dir = std::string(HYOJO_TEST_TMPDIR) + "/atomic";

@@ -8,17 +8,12 @@
 #include "hyojo/error.hpp"
 #include "hyojo/model/model_file.hpp"
 #include "synthetic_faces.hpp"
+#include "test_files.hpp"
 
 using namespace hyojo;
+using hyojo::test::read_all;
 
 namespace {
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string temp_path(const std::string& name) { return std::string(HYOJO_TEST_TMPDIR) + "/" + name; }
 

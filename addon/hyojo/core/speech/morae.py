@@ -10,6 +10,7 @@ from typing import List, Optional, Tuple
 
 from ..errors import HyojoError
 from .kana import Options, Reading, ReadingWarning, read_texts, to_katakana
+from .kana_chart import KANA, SMALL_VOWEL, SMALL_Y
 
 KINDS = ("vowel", "cv", "hatsuon", "sokuon", "long", "pause")
 # Lips close for m, b, p. ヴ is counted too: most speakers say it as [b], and a [v] still
@@ -25,28 +26,6 @@ PAUSE_STRENGTH = {WORD_GAP: 0, SHORT_PAUSE: 1, LONG_PAUSE: 2}
 # a name (アイリーン・ペパーバーグ) without a pause, so ン still closes the lips before ペ.
 SILENT = "「」『』（）()[]{}“”‘’\"'〈〉《》【】〔〕・"
 LONG_MARKS = "ー〜～~-"  # ～ arrives as ~ after width normalization; - is a hurried ー
-SMALL_Y = {"ャ": "a", "ュ": "u", "ョ": "o"}
-SMALL_VOWEL = {"ァ": "a", "ィ": "i", "ゥ": "u", "ェ": "e", "ォ": "o"}
-
-
-def _kana_table():
-    table = {}
-    rows = {"": "アイウエオ", "k": "カキクケコ", "g": "ガギグゲゴ", "s": "サシスセソ", "z": "ザジズゼゾ",
-            "t": "タチツテト", "d": "ダヂヅデド", "n": "ナニヌネノ", "h": "ハヒフヘホ", "b": "バビブベボ",
-            "p": "パピプペポ", "m": "マミムメモ", "y": "ヤ-ユ-ヨ", "r": "ラリルレロ", "w": "ワヰ-ヱヲ"}
-    for c, kana in rows.items():
-        for v, k in zip("aiueo", kana):
-            if k != "-":
-                table[k] = (c, v)
-    table.update({"シ": ("sh", "i"), "チ": ("ch", "i"), "ツ": ("ts", "u"), "ジ": ("j", "i"), "ヂ": ("j", "i"),
-                  "ヅ": ("z", "u"), "フ": ("f", "u"), "ヴ": ("v", "u"),
-                  # ヰ ヱ ヲ are said i e o today (VOICEVOX reads を as o)
-                  "ヰ": ("", "i"), "ヱ": ("", "e"), "ヲ": ("", "o"),
-                  "ヵ": ("k", "a"), "ヶ": ("k", "e"), "ヮ": ("w", "a")})
-    return table
-
-
-KANA = _kana_table()
 
 
 @dataclass

@@ -17,6 +17,8 @@ Readings are spelled (ジュウ, ヨウカ); ``said`` turns them into the pronun
 """
 import re
 
+from .kana_chart import KANA, SMALL_VOWEL, SMALL_Y
+
 DIGITS = ("ゼロ", "イチ", "ニ", "サン", "ヨン", "ゴ", "ロク", "ナナ", "ハチ", "キュウ")
 KANJI_DIGITS = {"〇": 0, "零": 0, "一": 1, "二": 2, "三": 3, "四": 4, "五": 5, "六": 6, "七": 7, "八": 8, "九": 9}
 KANJI_UNITS = {"十": 10, "百": 100, "千": 1000}
@@ -182,7 +184,6 @@ def said(kana):
 
 
 def _vowel_of(kana):
-    from .morae import KANA, SMALL_VOWEL, SMALL_Y
     if kana in SMALL_Y:
         return SMALL_Y[kana]
     if kana in SMALL_VOWEL:
