@@ -16,7 +16,7 @@ IMAGES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 
 # (title, what it is, Python folder, C++ folder, picture, crop rows, crop columns)
 STAGES = [
-    ("raw scans", "range scans with colour,\ntheir own topology", "core/scan/", "-",
+    ("raw scans", "range scans with colour,\ntheir own topology", "core/scan/", "native/.../mesh/",
      "registration.png", (20, 400), (0, 300)),
     ("correspondence", "every scan on the\ntemplate's vertices", "core/scan/", "native/.../scan/",
      "registration.png", (20, 400), (300, 600)),
@@ -41,7 +41,7 @@ def crop(name, rows, cols):
 
 
 def main(out=os.path.join(IMAGES, "architecture.png")):
-    figure = plt.figure(figsize=(15, 4.4), dpi=100)
+    figure = plt.figure(figsize=(16, 4.4), dpi=100)
     figure.patch.set_facecolor("white")
     width, gap = 0.135, 0.032
     axes = []
