@@ -92,13 +92,13 @@ def test_contact_sheet_has_one_tile_per_mora(clip):
 def test_one_clip_per_script_line_and_failures_named(clip):
     tmp, _ = clip
     script = tmp / "lines.txt"
-    script.write_text("だいがく\nbad☃\n[expression smile_open 0.5]\n", encoding="utf-8")
+    script.write_text("だいがく\n[expression frown 0.5]\n[expression smile_open 0.5]\n", encoding="utf-8")
     r = subprocess.run([HYOJO, "animate", "--model", str(tmp / "m.hyojo"), "--face",
                         str(tmp / "db" / "new_faces" / "s004.obj"), "--script", str(script), "--each-line",
                         "--out-dir", str(tmp / "clips")], capture_output=True, text=True)
     assert r.returncode == 3, r.stderr
     result = json.loads(r.stdout)
     assert [c["line"] for c in result["clips"]] == [1, 3]
-    assert [f["line"] for f in result["failed"]] == [2] and "☃" in result["failed"][0]["error"]
+    assert [f["line"] for f in result["failed"]] == [2] and "frown" in result["failed"][0]["error"]
     assert sorted(os.listdir(tmp / "clips")) == ["001.blend", "003.blend"]
     assert "line 2 failed" in r.stderr
