@@ -73,8 +73,9 @@ def test_mecab_without_dictionary_says_what_to_install(tmp_path):
 
 
 def test_word_without_reading_is_named(tmp_path):
-    # every dictionary this fake MeCab stands for knows no reading, so KANJIDIC reads 大学 kanji by kanji
-    mecab = fake_mecab(tmp_path, "cat >/dev/null\nprintf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'")
+    # every dictionary this fake MeCab stands for knows no reading, so KANJIDIC reads 大学 kanji by kanji;
+    # like MeCab it answers each input line at once
+    mecab = fake_mecab(tmp_path, "while read line; do printf '\\345\\244\\247\\345\\255\\246\\t*\\t*\\nEOS\\n'; done")
     with pytest.raises(HyojoError, match=r"'大学' at position 2 of 'ア、大学': in no dictionary; write that word in kana"):
         read_text("ア、大学", mecab=mecab, options=Options(strict=True))
     r = read_text("ア、大学", mecab=mecab)

@@ -5,8 +5,12 @@ default (`/var/lib/mecab/dic/debian`) to a dictionary with other fields, so MeCa
 with an explicit ``-d`` and each dictionary's own field numbers. The preference order is measured
 on the JSUT basic5000 kana (docs/speech.md): UniDic reads the most sentences as said.
 """
+import atexit
 import os
+import select
 import subprocess
+import threading
+import time
 from dataclasses import dataclass
 
 from ..errors import HyojoError
@@ -96,8 +100,90 @@ def _parse(lines, dictionary):
     return out
 
 
+class _MecabProcess:
+    """One MeCab kept running per command line. Starting MeCab and loading UniDic takes ~25 ms, which
+    every short line keyed in Blender paid again; a line through the open pipe costs well under 1 ms.
+    MeCab answers each input line with its words and an EOS line, flushed at once."""
+
+    def __init__(self, command):
+        self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                        stderr=subprocess.PIPE)
+        self.pending = b""
+        self.lock = threading.Lock()
+
+    def read(self, sentences):
+        """The output lines for `sentences` (none may hold a newline), up to each one's EOS."""
+        deadline = time.monotonic() + MECAB_TIMEOUT_SECONDS
+        lines = []
+        with self.lock:
+            for sentence in sentences:
+                try:
+                    self.process.stdin.write(sentence.encode("utf-8") + b"\n")
+                    self.process.stdin.flush()
+                except BrokenPipeError:
+                    raise EOFError(self._stderr()) from None
+                lines += self._until_eos(deadline)
+        return lines
+
+    def _until_eos(self, deadline):
+        lines = []
+        while True:
+            end = self.pending.find(b"\n")
+            if end >= 0:
+                line = self.pending[:end].decode("utf-8", "replace")
+                self.pending = self.pending[end + 1:]
+                lines.append(line)
+                if line == "EOS":
+                    return lines
+                continue
+            ready, _, _ = select.select([self.process.stdout], [], [], max(0.0, deadline - time.monotonic()))
+            if not ready:
+                raise TimeoutError()
+            chunk = os.read(self.process.stdout.fileno(), 1 << 16)
+            if not chunk:
+                raise EOFError(self._stderr())
+            self.pending += chunk
+
+    def _stderr(self):
+        self.process.wait(timeout=MECAB_TIMEOUT_SECONDS)
+        return (self.process.stderr.read().decode("utf-8", "replace").strip().splitlines() or ["no output"])[0]
+
+    def close(self):
+        if self.process.poll() is None:
+            self.process.kill()
+        self.process.wait()
+
+
+_PROCESSES = {}
+_PROCESSES_LOCK = threading.Lock()
+
+
+def _process(command):
+    with _PROCESSES_LOCK:
+        process = _PROCESSES.get(command)
+        if process is None or process.process.poll() is not None:
+            process = _PROCESSES[command] = _MecabProcess(list(command))
+        return process
+
+
+@atexit.register
+def _close_all():
+    with _PROCESSES_LOCK:
+        processes = list(_PROCESSES.values())
+        _PROCESSES.clear()
+    for process in processes:
+        process.close()
+
+
+def _forget(command):
+    with _PROCESSES_LOCK:
+        process = _PROCESSES.pop(command, None)
+    if process is not None:
+        process.close()
+
+
 def run(sentences, dictionary=None, mecab=None):
-    """Run MeCab once over several strings; per string its list of Word."""
+    """Read several strings (no newlines inside) with MeCab; per string its list of Word."""
     command = [mecab or MECAB]
     if dictionary is not None:
         command += ["-d", dictionary.path]
@@ -108,19 +194,18 @@ def run(sentences, dictionary=None, mecab=None):
     # -O "": the dictionary's own output-format-type (UniDic sets one) would override -F
     command += ["-O", "", "-F", fields, "-U", "%m\\t\\t\\t\\n", "-E", "EOS\\n", "-B", ""]
     try:
-        result = subprocess.run(command, input="\n".join(sentences) + "\n", capture_output=True,
-                                text=True, encoding="utf-8", timeout=MECAB_TIMEOUT_SECONDS)
+        lines = _process(tuple(command)).read(sentences)
     except (FileNotFoundError, PermissionError):
         raise HyojoError("reading kanji needs the `%s` program, which was not found: %s"
                          % (command[0], INSTALL)) from None
-    except subprocess.TimeoutExpired:
+    except TimeoutError:
+        _forget(tuple(command))
         raise HyojoError("MeCab did not answer within %d s while reading %r"
                          % (MECAB_TIMEOUT_SECONDS, sentences[0][:40])) from None
-    lines = result.stdout.splitlines()
-    # MeCab exits 0 even without a dictionary, so trust only complete output.
-    if result.returncode != 0 or lines.count("EOS") != len(sentences):
-        detail = (result.stderr.strip().splitlines() or ["no output"])[0]
-        raise HyojoError("MeCab could not read the text (%s): %s" % (detail, INSTALL))
+    except EOFError as error:
+        # MeCab exits at once (yet with status 0) when it has no dictionary.
+        _forget(tuple(command))
+        raise HyojoError("MeCab could not read the text (%s): %s" % (str(error) or "no output", INSTALL)) from None
     return _parse(lines, dictionary)
 
 
