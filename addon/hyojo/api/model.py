@@ -1,6 +1,5 @@
 """Models inside Blender: load (cached by path and modification time) and build from a database
 folder, registering raw scans onto their template first when the database needs it."""
-import json
 import os
 
 from ..blender.paths import bpy_path
@@ -63,10 +62,5 @@ def _scan_template(root, template, template_landmarks):
     """The template to register raw scans with: given, or named by a scan database's manifest."""
     if template:
         return bpy_path(template), bpy_path(template_landmarks) if template_landmarks else None
-    manifest = os.path.join(root, "manifest.json")
-    if os.path.exists(manifest):
-        with open(manifest, encoding="utf-8") as f:
-            data = json.load(f)
-        if data.get("kind") == "scan" and data.get("template"):
-            return (os.path.join(root, data["template"]["mesh"]), os.path.join(root, data["template"]["landmarks"]))
-    return None, None
+    from ..core.model.database import scan_template
+    return scan_template(root)

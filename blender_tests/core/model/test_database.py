@@ -109,3 +109,15 @@ def test_subject_lacking_an_expression_is_skipped_and_said(small_db, tmp_path, c
     out = tmp_path / "model.hyojo"
     assert cli.main(["build-model", "--db", str(small_db), "--out", str(out), "--quiet"]) == 0
     assert "subject s001 lacks u" in capsys.readouterr().err
+
+
+def test_scan_template_is_named_only_by_a_raw_scan_manifest(scan_db_dir, mesh_db_dir, tmp_path):
+    from hyojo.core.errors import HyojoError
+    from hyojo.core.model.database import scan_template
+    mesh, landmarks = scan_template(scan_db_dir)
+    assert os.path.isfile(mesh) and os.path.isfile(landmarks) and landmarks.endswith(".json")
+    assert scan_template(mesh_db_dir) == (None, None)  # in correspondence already: nothing to register with
+    assert scan_template(tmp_path) == (None, None)
+    (tmp_path / "manifest.json").write_text("{not json", encoding="utf-8")
+    with pytest.raises(HyojoError, match="manifest.json: not a readable database manifest"):
+        scan_template(tmp_path)

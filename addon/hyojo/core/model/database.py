@@ -87,14 +87,34 @@ def landmarks_file_for(mesh_path):
     return candidate if os.path.exists(candidate) else None
 
 
-def _files_from_manifest(root, allow_scans=False):
-    path = os.path.join(root, "manifest.json")
+def _read_manifest(path):
     try:
         with open(path, encoding="utf-8") as f:
             manifest = json.load(f)
-        entries = manifest["subjects"]
+        manifest["subjects"]  # raises KeyError or TypeError when this is no database manifest
+        return manifest
     except (OSError, ValueError, KeyError, TypeError) as error:
         raise HyojoError("%s: not a readable database manifest (%s)" % (path, error)) from None
+
+
+def _template_paths(root, manifest):
+    template = manifest.get("template") or {}
+    return tuple(os.path.join(root, template[k]) if template.get(k) else None for k in ("mesh", "landmarks"))
+
+
+def scan_template(root):
+    """(template mesh, its landmarks) that a raw-scan database's manifest names, else (None, None)."""
+    path = os.path.join(os.fspath(root), "manifest.json")
+    if not os.path.exists(path):
+        return None, None
+    manifest = _read_manifest(path)
+    return _template_paths(os.fspath(root), manifest) if manifest.get("kind") == "scan" else (None, None)
+
+
+def _files_from_manifest(root, allow_scans=False):
+    path = os.path.join(root, "manifest.json")
+    manifest = _read_manifest(path)
+    entries = manifest["subjects"]
     if manifest.get("kind") == "scan" and not allow_scans:
         raise HyojoError("%s: this database holds raw scans; register them onto a template first "
                          "(bin/hyojo build-model --db DIR --template T.obj --template-landmarks T.json)" % path)
@@ -111,9 +131,7 @@ def _files_from_manifest(root, allow_scans=False):
                 raise HyojoError("%s: subject %s has unknown expression %r (known: %s)"
                                  % (path, subject, expression, ", ".join(ALL_EXPRESSIONS)))
             files[(subject, expression)] = os.path.join(root, rel)
-    template = manifest.get("template") or {}
-    template_mesh = os.path.join(root, template["mesh"]) if template.get("mesh") else None
-    template_landmarks = os.path.join(root, template["landmarks"]) if template.get("landmarks") else None
+    template_mesh, template_landmarks = _template_paths(root, manifest)
     return order, files, template_mesh, template_landmarks, manifest.get("units", "cm")
 
 
