@@ -123,10 +123,17 @@ def key_baked(obj, frames, shapes, start_frame, label):
     return strip
 
 
+def sequencer_strips(editor, nested=False):
+    """The sequence editor's strips (with those inside meta strips when `nested`). Blender 5.0
+    renamed `sequences` and `sequences_all` to `strips` and `strips_all`; ask which it has."""
+    name = "strips" if hasattr(editor, "strips") else "sequences"
+    return getattr(editor, name + "_all" if nested else name)
+
+
 def add_sound(scene, path, start_frame, name="Hyojo voice"):
     """The voice as a sound strip starting at `start_frame` (replacing Hyojo's previous one there)."""
     editor = scene.sequence_editor or scene.sequence_editor_create()
-    strips = editor.strips if bpy.app.version >= (5, 0, 0) else editor.sequences
+    strips = sequencer_strips(editor)
     for old in list(strips):
         if old.get(UTTERANCE_TAG) and old.frame_start == start_frame:
             strips.remove(old)
