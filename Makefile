@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy bench-reading clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading clean
 
 all: build
 
@@ -49,17 +49,6 @@ demo: build
 	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
 	  --out out/demo.blend --contact-sheet out/demo_contact_sheet.png --render out/demo.mp4
 	@echo "demo: wrote out/demo.mp4, out/demo_contact_sheet.png and out/demo.blend"
-
-# The same on the ICT-derived database (real light-stage geometry), when ../shared is there.
-demo-ict: build
-	@test -f $(SHARED)/tools/make_face_db.py || { echo "demo-ict: needs ../shared/tools/make_face_db.py"; exit 1; }
-	mkdir -p out/demo-ict
-	$(PYTHON) $(SHARED)/tools/make_face_db.py --out out/demo-ict/db --subjects 24 --seed 1
-	bin/hyojo build-model --db out/demo-ict/db --out out/demo-ict/model.hyojo
-	bin/hyojo animate --model out/demo-ict/model.hyojo --face out/demo-ict/db/template.obj \
-	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
-	  --out out/demo-ict.blend --contact-sheet out/demo-ict_contact_sheet.png --render out/demo-ict.mp4
-	@echo "demo-ict: wrote out/demo-ict.mp4 and out/demo-ict_contact_sheet.png"
 
 # The committed evaluation (docs/evaluation.md): 40 ICT-derived subjects, seed 0, all methods.
 evaluate: build

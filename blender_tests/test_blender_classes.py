@@ -64,3 +64,21 @@ def test_zip_without_native_module_shows_the_error_panel(tmp_path):
     assert "error" not in result, result.get("error")
     assert result["classes"] == ["HYOJO_PT_native_error"]
     assert "cpython-311" in result["message"] and "make" in result["message"]
+
+
+def test_zip_with_a_damaged_face_pack_shows_the_error_panel(tmp_path):
+    import zipfile
+    good = package(tmp_path)
+    damaged = tmp_path / "hyojo-damaged-pack.zip"
+    with zipfile.ZipFile(good) as src, zipfile.ZipFile(damaged, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            dst.writestr(item, data[: len(data) // 3] if item.filename == "hyojo/data/face_pack.npz" else data)
+    report = tmp_path / "report.json"
+    subprocess.run(["blender", "-b", "--factory-startup", "--python", os.path.join(SCENARIOS, "scenario_missing_native.py"),
+                    "--", str(report), str(damaged)],
+                   env=blender_env(tmp_path), capture_output=True, text=True, timeout=300)
+    result = json.loads(report.read_text())
+    assert "error" not in result, result.get("error")
+    assert result["classes"] == ["HYOJO_PT_native_error"]
+    assert "face_pack.npz: the face pack is damaged" in result["message"] and "make-face-pack" in result["message"]

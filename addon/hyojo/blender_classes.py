@@ -13,6 +13,7 @@ def _classes():
     """Every class in registration order: property groups before what points at them, and panels in
     the order the sidebar shows them (Database, Model, Expressions, Animate, Render)."""
     from .editor.common import HYOJO_OT_show_error_details
+    from .editor.preferences import HYOJO_AP_preferences
     from .editor.database.ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_scan_database
     from .editor.database.panel import HYOJO_PT_database
     from .editor.database.property_group import HyojoDatabaseRow
@@ -29,7 +30,7 @@ def _classes():
     from .editor.speech.ops import HYOJO_OT_animate_speech
     from .editor.speech.panel import HYOJO_PT_animate
     from .editor.speech.property_group import HyojoSpeechSettings
-    return [HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
+    return [HYOJO_AP_preferences, HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
             HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
             HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks,
             HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
@@ -59,10 +60,15 @@ def _setting_properties():
 def register():
     from .locale import translations
     bpy.app.translations.register(__package__, translations())
+    from .core.errors import HyojoError
+    from .core.face_pack import check_face_pack
     try:
         native.load()
-    except native.NativeModuleError as error:
+        check_face_pack()
+    except (native.NativeModuleError, HyojoError) as error:
         from .editor.native_error import HYOJO_PT_native_error
+        if isinstance(error, HyojoError):
+            HYOJO_PT_native_error.title = "The face pack cannot be read"
         HYOJO_PT_native_error.message = str(error)
         bpy.utils.register_class(HYOJO_PT_native_error)
         _registered.append(HYOJO_PT_native_error)

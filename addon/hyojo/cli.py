@@ -30,8 +30,15 @@ def cmd_build_model(args):
     if args.template or args.template_landmarks:
         if not (args.template and args.template_landmarks):
             raise HyojoError("--template and --template-landmarks go together")
+    from .core.model.database import is_scan_database
+    if args.template or is_scan_database(args.db):
+        from .core.scan.pack_template import registration_template
         from .core.scan.registration import register_database
-        db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
+        template, template_landmarks = registration_template(args.db, args.template, args.template_landmarks)
+        if template is None and not args.quiet:
+            sys.stderr.write("build-model: registering onto the face pack's template, with its shape prior and "
+                             "expression blendshapes\n")
+        db, reports, failures = register_database(args.db, template, template_landmarks,
                                                   progress=None if args.quiet else ProgressLine("build-model: registering"),
                                                   skip_failed=args.skip_failed, shape_prior=args.shape_prior,
                                                   shape_prior_modes=args.shape_prior_modes,
@@ -45,8 +52,9 @@ def cmd_build_model(args):
         model = build_model(db, progress=progress, **options)
     else:
         if args.shape_prior or args.blendshapes or args.jobs:
-            raise HyojoError("--%s is for registering raw scans: it needs --template and --template-landmarks"
-                             % ("shape-prior" if args.shape_prior else "blendshapes" if args.blendshapes else "jobs"))
+            raise HyojoError("--%s is for registering raw scans, and %s holds registered meshes"
+                             % ("shape-prior" if args.shape_prior else "blendshapes" if args.blendshapes else "jobs",
+                                args.db))
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):
@@ -61,21 +69,32 @@ def cmd_build_model(args):
 
 def cmd_register(args):
     from .core.meshio import read_mesh, write_mesh
+    from .core.scan.pack_template import chosen, pack_template
     from .core.scan.registration import read_landmarks, register_files, register_tracked
-    template = read_mesh(args.template)
-    template_landmarks = read_landmarks(args.template_landmarks)
+    from .core.scan.shape_prior import read_blendshapes, read_shape_prior
     _check_prior_arguments(args)
+    if bool(args.template) != bool(args.template_landmarks):
+        raise HyojoError("--template and --template-landmarks go together")
+    if args.template:
+        template, template_landmarks = read_mesh(args.template), read_landmarks(args.template_landmarks)
+        prior_file, shapes_file, modes = chosen(args.shape_prior, None), chosen(args.blendshapes, None), args.shape_prior_modes
+    else:  # the face pack, with its prior (and, when tracking, its blendshapes) unless told "none"
+        from .core.face_pack import load_face_pack
+        from .core.scan.pack_template import PRIOR_MODES
+        pack = load_face_pack()
+        template, template_landmarks = pack_template(pack)
+        prior_file = chosen(args.shape_prior, pack.path)
+        shapes_file = chosen(args.blendshapes, pack.path if args.neutral_scan else None)
+        modes = args.shape_prior_modes or (PRIOR_MODES if prior_file == pack.path else None)
     prior = None
-    if args.shape_prior:
-        from .core.scan.shape_prior import read_shape_prior
-        prior = read_shape_prior(args.shape_prior, template.vertex_count, template_landmarks[2], args.shape_prior_modes,
+    if prior_file:
+        prior = read_shape_prior(prior_file, template.vertex_count, template_landmarks[2], modes,
                                  args.shape_prior_weight)
     blendshapes = None
-    if args.blendshapes:
+    if shapes_file:
         if not args.neutral_scan:
             raise HyojoError("--blendshapes is fitted while tracking: it needs --neutral-scan")
-        from .core.scan.shape_prior import read_blendshapes
-        blendshapes = read_blendshapes(args.blendshapes, template.vertex_count, template_landmarks[2])
+        blendshapes = read_blendshapes(shapes_file, template.vertex_count, template_landmarks[2])
     if args.neutral_scan:
         result, _neutral = register_tracked(template, template_landmarks, args.scan, args.landmarks, args.neutral_scan,
                                             args.neutral_landmarks, progress=ProgressLine("register"), shape_prior=prior,
@@ -153,12 +172,12 @@ def cmd_info(args):
 
 
 def cmd_sample_db(args):
-    from .core.sample.sample_faces import write_sample_database
+    from .core.sample.sample_database import write_sample_database
     write_sample_database(args.out, args.subjects, args.seed, progress=ProgressLine("sample-db"),
-                          extra_faces=args.new_faces)
-    sys.stderr.write("sample-db: wrote %d subjects x 8 expressions to %s%s\n"
-                     % (args.subjects, args.out, " (+%d new faces in new_faces/)" % args.new_faces
-                        if args.new_faces else ""))
+                          extra_faces=args.new_faces, kind=args.kind, units=args.units, file_format=args.format)
+    sys.stderr.write("sample-db: wrote %d subjects x 8 expressions (%s) to %s%s\n"
+                     % (args.subjects, "range scans" if args.kind == "scan" else "meshes", args.out,
+                        " (+%d new faces in new_faces/)" % args.new_faces if args.new_faces else ""))
 
 
 def cmd_animate(args):
@@ -273,21 +292,24 @@ def cmd_evaluate(args):
 
 def _check_prior_arguments(args):
     for flag in ("shape_prior_modes", "shape_prior_weight"):
-        if getattr(args, flag) is not None and not args.shape_prior:
+        no_prior = (args.shape_prior or "").lower() == "none" or (getattr(args, "template", None) and not args.shape_prior)
+        if getattr(args, flag) is not None and no_prior:
             raise HyojoError("--%s goes with --shape-prior" % flag.replace("_", "-"))
 
 
 def _add_prior_arguments(parser):
     parser.add_argument("--shape-prior", metavar="PRIOR.npz",
                         help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
-                             "before the ICP: less sliding on the neck, cheeks and forehead")
+                             "before the ICP: less sliding on the neck, cheeks and forehead (default with the face "
+                             "pack's template: its first 30 modes; 'none': no prior)")
     parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
     parser.add_argument("--shape-prior-weight", type=float, metavar="W",
                         help="how tightly the prior's weights are held to their spread (default 1; lower, e.g. 0.1, "
                              "lets a model that spans your subjects follow the scan more closely)")
     parser.add_argument("--blendshapes", metavar="SHAPES.npz",
                         help="the template's expression blendshapes (e.g. ICT-FaceKit's 53), fitted on the "
-                             "subject's neutral before each tracked scan: truer lip, jaw and cheek motion")
+                             "subject's neutral before each tracked scan: truer lip, jaw and cheek motion (default "
+                             "with the face pack's template: its 53; 'none': none)")
 
 
 def make_parser():
@@ -308,7 +330,8 @@ def make_parser():
     b.add_argument("--gamma", type=float, default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
     b.add_argument("--delta", type=float, default=0.0,
                    help="step length of one unit of strength in PCA units (default: each class's spread)")
-    b.add_argument("--template", help="register raw scans onto this template mesh first")
+    b.add_argument("--template", help="register raw scans onto this template mesh first (default for a scan "
+                                      "database: the face pack's, with its shape prior and expression blendshapes)")
     b.add_argument("--template-landmarks", help="the template's landmarks")
     b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
     b.add_argument("--jobs", type=int, metavar="N",
@@ -340,8 +363,9 @@ def make_parser():
     i.set_defaults(run=cmd_info)
 
     rg = sub.add_parser("register", help="fit the template to one raw scan (template topology out)")
-    rg.add_argument("--template", required=True)
-    rg.add_argument("--template-landmarks", required=True)
+    rg.add_argument("--template", help="template mesh (default: the face pack's, with its shape prior and, with "
+                                       "--neutral-scan, its expression blendshapes)")
+    rg.add_argument("--template-landmarks", help="the template's landmarks (with --template)")
     rg.add_argument("--scan", required=True, help="OBJ/PLY scan (triangulated)")
     rg.add_argument("--landmarks", help="its landmarks (default: SCAN.landmarks.json)")
     rg.add_argument("--out", required=True)
@@ -355,11 +379,16 @@ def make_parser():
     _add_prior_arguments(rg)
     rg.set_defaults(run=cmd_register)
 
-    sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")
+    sd = sub.add_parser("sample-db", help="write a sample database of people drawn from the built-in face pack")
     sd.add_argument("--out", required=True)
     sd.add_argument("--subjects", type=int, default=8)
     sd.add_argument("--seed", type=int, default=0)
     sd.add_argument("--new-faces", type=int, default=1, help="neutral faces not in the database (default 1)")
+    sd.add_argument("--kind", choices=("mesh", "scan"), default="mesh",
+                    help="mesh: registered meshes in the pack's topology; scan: simulated front range scans (own "
+                         "topology, random pose, noise) with SCAN.truth.npz ground truth")
+    sd.add_argument("--units", choices=("cm", "mm"), default="cm")
+    sd.add_argument("--format", choices=("obj", "ply"), default="obj")
     sd.set_defaults(run=cmd_sample_db)
 
     an = sub.add_parser("animate", help="animate a face in headless Blender: keys, speech, .blend, clip")

@@ -1,5 +1,5 @@
-"""Run by blender_tests/test_blender_classes.py: a zip without the native module still enables
-and registers the error panel only. Writes a JSON report.
+"""Run by blender_tests/test_blender_classes.py: a zip without the native module (or with a
+damaged face pack) still enables and registers the error panel only. Writes a JSON report.
 
 blender -b --factory-startup --python THIS -- REPORT.json ZIP"""
 import json

@@ -27,28 +27,32 @@ def build_model(db_dir, progress=None, template=None, template_landmarks=None, s
                 jobs=None, **options):
     """Build a model from a database folder (see hyojo.core.model.model.build_model for the options).
     A database of raw scans (manifest kind "scan", or when `template` is given) is registered onto
-    the template first, with `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`,
-    held to their spread with `shape_prior_weight`) if given, and with the template's expression
-    `blendshapes` (an .npz) fitted before each tracked scan, `jobs` subjects at a time (default one
+    the template first (default: the face pack's, with its prior and blendshapes), with
+    `shape_prior` (an .npz of identity modes, its first `shape_prior_modes`, held to their spread
+    with `shape_prior_weight`; "none": no prior) and the template's expression `blendshapes` (an
+    .npz, fitted before each tracked scan; "none": none), `jobs` subjects at a time (default one
     per core); `on_scan(subject, expression, error_or_None)` hears about every scan."""
     from ..core.model.model import build_model as build_from_database
     from ..core.progress import scaled
+    from ..core.model.database import is_scan_database
     root = bpy_path(db_dir)
-    template, template_landmarks = _scan_template(root, template, template_landmarks)
-    if template is None:
+    if not (template or is_scan_database(root)):
         if shape_prior or blendshapes:
             raise HyojoError("%s: a %s is for registering raw scans; this database needs no registration"
                              % (root, "shape prior" if shape_prior else "blendshape file"))
         model, _db = build_model_from_folder(root, progress=progress, **options)
         return model
+    from ..core.scan.pack_template import registration_template
+    template, template_landmarks = registration_template(root, bpy_path(template) if template else None,
+                                                         bpy_path(template_landmarks) if template_landmarks else None)
     from ..core.scan.registration import register_database
     db, reports, failures = register_database(root, template, template_landmarks,
                                               progress=scaled(progress, 0.0, REGISTRATION_SHARE),
                                               skip_failed=skip_failed,
-                                              shape_prior=bpy_path(shape_prior) if shape_prior else None,
+                                              shape_prior=_file_or_none(shape_prior),
                                               shape_prior_modes=shape_prior_modes,
                                               shape_prior_weight=shape_prior_weight,
-                                              blendshapes=bpy_path(blendshapes) if blendshapes else None,
+                                              blendshapes=_file_or_none(blendshapes),
                                               jobs=jobs)
     if on_scan:
         for key in reports:
@@ -58,9 +62,8 @@ def build_model(db_dir, progress=None, template=None, template_landmarks=None, s
     return build_from_database(db, progress=scaled(progress, REGISTRATION_SHARE, 1.0), **options)
 
 
-def _scan_template(root, template, template_landmarks):
-    """The template to register raw scans with: given, or named by a scan database's manifest."""
-    if template:
-        return bpy_path(template), bpy_path(template_landmarks) if template_landmarks else None
-    from ..core.model.database import scan_template
-    return scan_template(root)
+def _file_or_none(setting):
+    """A prior or blendshape setting: a file (Blender-relative paths resolved), "none", or None (the default)."""
+    if not setting:
+        return None
+    return setting if setting.strip().lower() == "none" else bpy_path(setting)

@@ -157,6 +157,31 @@ def load_face_pack(path=None):
     return _CACHE[key]
 
 
+def check_face_pack(path=None):
+    """The quick part of load_face_pack's checks (present, a whole archive, this format and version;
+    not the checksum), cheap enough for the add-on's start. Returns the path."""
+    path = os.path.abspath(os.fspath(path or DEFAULT_PATH))
+    if not os.path.exists(path):
+        raise HyojoError("%s: the face pack is missing; %s" % (path, REBUILD_HINT))
+    if not zipfile.is_zipfile(path):
+        raise _damaged(path, "not a complete .npz archive; truncated?")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            header = {k: data[k] for k in ("format", "version") if k in data.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as error:
+        raise _damaged(path, str(error)) from None
+    _check_header(path, header)
+    return path
+
+
+def _check_header(path, arrays):
+    if str(arrays.get("format", "")) != FORMAT:
+        raise _damaged(path, "not a Hyojo face pack")
+    if int(arrays.get("version", -1)) != VERSION:
+        raise HyojoError("%s: face pack version %s, this Hyojo reads version %d; %s"
+                         % (path, arrays.get("version"), VERSION, REBUILD_HINT))
+
+
 def _damaged(path, why):
     return HyojoError("%s: the face pack is damaged (%s); %s" % (path, why, REBUILD_HINT))
 
@@ -169,11 +194,7 @@ def _read(path):
             arrays = {k: data[k] for k in data.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as error:
         raise _damaged(path, str(error)) from None
-    if str(arrays.get("format", "")) != FORMAT:
-        raise _damaged(path, "not a Hyojo face pack")
-    if int(arrays.get("version", -1)) != VERSION:
-        raise HyojoError("%s: face pack version %s, this Hyojo reads version %d; %s"
-                         % (path, arrays.get("version"), VERSION, REBUILD_HINT))
+    _check_header(path, arrays)
     missing = [k for k in _ARRAYS + ("checksum",) if k not in arrays]
     if missing:
         raise _damaged(path, "no %s" % ", ".join(missing))

@@ -77,10 +77,11 @@ def test_register_tracked_from_the_neutral(scan_db_dir, tmp_path):
     assert cli.main(args + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 2
 
 
-def test_jobs_needs_scans_to_register(scan_db_dir, tmp_path, capsys):
+def test_jobs_needs_scans_to_register(mesh_db_dir, tmp_path, capsys):
     out = tmp_path / "m.hyojo"
-    assert cli.main(["build-model", "--db", scan_db_dir, "--out", str(out), "--jobs", "2", "--quiet"]) == 2
-    assert "--jobs is for registering raw scans" in capsys.readouterr().err and not out.exists()
+    assert cli.main(["build-model", "--db", mesh_db_dir, "--out", str(out), "--jobs", "2", "--quiet"]) == 2
+    assert "--jobs is for registering raw scans, and %s holds registered meshes" % mesh_db_dir \
+        in capsys.readouterr().err and not out.exists()
 
 
 def test_tracked_expression_displacement_beats_independent_registration(scan_db_dir):

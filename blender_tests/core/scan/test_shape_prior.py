@@ -31,9 +31,9 @@ def _error_vs_truth(result, scan_path):
     return e.mean(), np.percentile(e, 95)
 
 
-def test_prior_reduces_the_neutrals_sliding(scan_db_dir, template, ict_face_model):
+def test_prior_reduces_the_neutrals_sliding(scan_db_dir, template, face_pack_path):
     mesh, landmarks = template
-    prior = read_shape_prior(ict_face_model, mesh.vertex_count, landmarks[2], PRIOR_MODES)
+    prior = read_shape_prior(face_pack_path, mesh.vertex_count, landmarks[2], PRIOR_MODES)
     path = scan_file(scan_db_dir, "neutral")
     plain = register_files(mesh, landmarks, path)
     with_prior = register_files(mesh, landmarks, path, shape_prior=prior)
@@ -45,7 +45,7 @@ def test_prior_reduces_the_neutrals_sliding(scan_db_dir, template, ict_face_mode
     assert with_prior["shape_prior_weights"].shape == (PRIOR_MODES,) and plain["shape_prior_weights"] is None
     assert with_prior["report"]["mean_distance_mm"] < 0.2  # still on the scan
     # a lower prior weight lets the weights stray further from the mean face
-    loose = read_shape_prior(ict_face_model, mesh.vertex_count, landmarks[2], PRIOR_MODES, weight=0.01)
+    loose = read_shape_prior(face_pack_path, mesh.vertex_count, landmarks[2], PRIOR_MODES, weight=0.01)
     loose_weights = register_files(mesh, landmarks, path, shape_prior=loose)["shape_prior_weights"]
     assert np.linalg.norm(loose_weights) > 1.1 * np.linalg.norm(with_prior["shape_prior_weights"])
 
@@ -82,7 +82,7 @@ def test_reader_checks_and_converts(tmp_path):
         assert words in str(error.value) and os.path.basename(path) in str(error.value), str(error.value)
 
 
-def test_cli_register_with_a_prior(scan_db_dir, tmp_path, capsys, ict_face_model):
+def test_cli_register_with_a_prior(scan_db_dir, tmp_path, capsys, face_pack_path):
     base = ["register", *template_args(scan_db_dir), "--scan", scan_file(scan_db_dir, "neutral"),
             "--out", str(tmp_path / "n.obj")]
     bad = tmp_path / "small.npz"
@@ -92,7 +92,7 @@ def test_cli_register_with_a_prior(scan_db_dir, tmp_path, capsys, ict_face_model
     assert cli.main(base + ["--shape-prior-modes", "5"]) == 2  # needs --shape-prior
     assert cli.main(base + ["--shape-prior-weight", "0.5"]) == 2
     assert "--shape-prior-weight goes with --shape-prior" in capsys.readouterr().err
-    assert cli.main(base + ["--shape-prior", ict_face_model, "--shape-prior-modes", "10",
+    assert cli.main(base + ["--shape-prior", face_pack_path, "--shape-prior-modes", "10",
                             "--shape-prior-weight", "0.5"]) == 0
     assert read_mesh(tmp_path / "n.obj").vertex_count == 13294
 
@@ -111,14 +111,14 @@ def _motion_error(vertices, neutral_vertices, scan_path, neutral_path):
     return np.linalg.norm(got - true, axis=1)[seen].mean()
 
 
-def test_blendshapes_make_the_tracked_motion_truer(scan_db_dir, template, tmp_path, ict_face_model):
+def test_blendshapes_make_the_tracked_motion_truer(scan_db_dir, template, tmp_path, face_pack_path):
     """`register --neutral-scan --blendshapes` against plain tracking, on s000's "a" (open mouth)."""
     template, template_landmarks = template
     neutral_path, scan_path = scan_file(scan_db_dir, "neutral"), scan_file(scan_db_dir, "a")
     plain, neutral = register_tracked(template, template_landmarks, scan_path, None, neutral_path)
     out, report = tmp_path / "a.obj", tmp_path / "a.json"
     assert cli.main(["register", *template_args(scan_db_dir), "--scan", scan_path, "--neutral-scan", neutral_path,
-                     "--blendshapes", ict_face_model, "--out", str(out), "--report", str(report)]) == 0
+                     "--blendshapes", face_pack_path, "--out", str(out), "--report", str(report)]) == 0
     fitted = read_mesh(str(out)).vertices
     e_plain = _motion_error(plain["vertices"], neutral["vertices"], scan_path, neutral_path)
     e_fitted = _motion_error(fitted, neutral["vertices"], scan_path, neutral_path)
@@ -132,9 +132,9 @@ def test_blendshapes_make_the_tracked_motion_truer(scan_db_dir, template, tmp_pa
     assert plain["expression_weights"] is None
 
 
-def test_blendshapes_need_a_neutral_to_track_from(scan_db_dir, tmp_path, capsys, ict_face_model):
+def test_blendshapes_need_a_neutral_to_track_from(scan_db_dir, tmp_path, capsys, face_pack_path):
     code = cli.main(["register", *template_args(scan_db_dir), "--scan", scan_file(scan_db_dir, "a"),
-                     "--blendshapes", ict_face_model, "--out", str(tmp_path / "a.obj")])
+                     "--blendshapes", face_pack_path, "--out", str(tmp_path / "a.obj")])
     assert code == 2 and "--neutral-scan" in capsys.readouterr().err
     assert not (tmp_path / "a.obj").exists()
 

@@ -102,6 +102,12 @@ def _template_paths(root, manifest):
     return tuple(os.path.join(root, template[k]) if template.get(k) else None for k in ("mesh", "landmarks"))
 
 
+def is_scan_database(root):
+    """Whether the folder's manifest says it holds raw scans (they need registering first)."""
+    path = os.path.join(os.fspath(root), "manifest.json")
+    return os.path.exists(path) and _read_manifest(path).get("kind") == "scan"
+
+
 def scan_template(root):
     """(template mesh, its landmarks) that a raw-scan database's manifest names, else (None, None)."""
     path = os.path.join(os.fspath(root), "manifest.json")
@@ -117,7 +123,7 @@ def _files_from_manifest(root, allow_scans=False):
     entries = manifest["subjects"]
     if manifest.get("kind") == "scan" and not allow_scans:
         raise HyojoError("%s: this database holds raw scans; register them onto a template first "
-                         "(bin/hyojo build-model --db DIR --template T.obj --template-landmarks T.json)" % path)
+                         "(bin/hyojo build-model --db DIR registers them onto the face pack)" % path)
     files, order = {}, []
     for k, entry in enumerate(entries):
         subject = str(entry.get("id", "")) if isinstance(entry, dict) else ""

@@ -1,1 +1,1 @@
-"""The built-in sample database: procedural faces for the demo and tests without ../shared."""
+"""Sample databases drawn from the built-in face pack: people, their expressions, simulated range scans."""

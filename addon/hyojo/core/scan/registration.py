@@ -139,6 +139,8 @@ def register_database(root, template_path, template_landmarks_path, progress=Non
     start from it: rigidly re-posed on the scan, warped only where the landmarks clearly moved,
     then fitted. Their results are put in the neutral's frame, so an expression's displacement
     carries neither the landmark frame's noise nor the neutral's sliding on the template.
+    `template_path` None: the face pack's skin, with its prior (PRIOR_MODES modes) and blendshapes
+    unless `shape_prior` or `blendshapes` say "none" or name a file.
     `shape_prior`: a path to a prior .npz (core.shape_prior; its first `shape_prior_modes` modes, held
     with `shape_prior_weight`) or a ShapePrior, fitted to every scan that does not start from its
     neutral. `blendshapes`: a path to the template's expression blendshapes
@@ -176,8 +178,20 @@ class _DatabaseRegistration:
     def read(cls, template_path, template_landmarks_path, track, shape_prior, shape_prior_modes, shape_prior_weight,
              blendshapes):
         """The template, its landmarks and the priors (paths are read, in the template's units)."""
-        template = read_mesh(template_path)
-        template_landmarks = read_landmarks(template_landmarks_path)
+        if template_path is None:  # the face pack, with its prior and blendshapes unless told otherwise
+            from ..face_pack import load_face_pack
+            from .pack_template import PRIOR_MODES, chosen, pack_template
+            pack = load_face_pack()
+            template, template_landmarks = pack_template(pack)
+            shape_prior = chosen(shape_prior, pack.path)
+            if shape_prior == pack.path and shape_prior_modes is None:
+                shape_prior_modes = PRIOR_MODES
+            blendshapes = chosen(blendshapes, pack.path if track else None)
+        else:
+            from .pack_template import chosen
+            template = read_mesh(template_path)
+            template_landmarks = read_landmarks(template_landmarks_path)
+            shape_prior, blendshapes = chosen(shape_prior, None), chosen(blendshapes, None)
         if shape_prior is not None and not isinstance(shape_prior, ShapePrior):
             shape_prior = read_shape_prior(shape_prior, template.vertex_count, template_landmarks[2],
                                            shape_prior_modes, shape_prior_weight)

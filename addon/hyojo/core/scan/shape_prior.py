@@ -8,6 +8,8 @@ template vertex in the template's vertex order, with weights of unit variance:
   sd (optional)              (K,) standard deviation of each mode's weight, when the modes are unit vectors
   units (optional)           "cm" or "mm"; default: the template's
 This is the layout of ICT-FaceKit's model as the shared corpus stores it (ict_face_model.npz).
+Hyojo's face pack (core/face_pack.py) is read as both: its skin's (or, for a template with the
+parts, all its) identity modes and expression shapes.
 
 A blendshape file is an .npz of the template's expression deltas from its neutral:
   expression_deltas (or blendshapes)  (K, V, 3) or (K, 3V), one unit of weight each
@@ -22,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import HyojoError
+from ..face_pack import FORMAT as FACE_PACK_FORMAT, load_face_pack
 from .units import MM_PER_UNIT
 
 
@@ -60,6 +63,22 @@ def _first(data, names, path, what):
     raise HyojoError("%s: no %s array in the %s" % (path, " or ".join(repr(n) for n in names), what))
 
 
+def _pack_rows(path, template_vertex_count):
+    """The face pack at `path` and the vertex rows a template of that many vertices uses, or None
+    when `path` is not a face pack."""
+    if not zipfile.is_zipfile(path):
+        return None
+    with np.load(path, allow_pickle=False) as data:
+        if "format" not in data.files or str(data["format"]) != FACE_PACK_FORMAT:
+            return None
+    pack = load_face_pack(path)
+    if template_vertex_count not in (pack.skin_vertex_count, pack.vertex_count):
+        raise HyojoError("%s: the face pack has %d skin vertices (%d with the eyes and mouth parts) but the template "
+                         "has %d; use the pack's own template" % (path, pack.skin_vertex_count, pack.vertex_count,
+                                                                  template_vertex_count))
+    return pack, slice(0, template_vertex_count)
+
+
 def _open_npz(path, what):
     path = os.fspath(path)
     if not os.path.exists(path):
@@ -90,11 +109,17 @@ def read_shape_prior(path, template_vertex_count, template_units="", modes=None,
     if not (np.isfinite(weight) and weight > 0):
         raise HyojoError("%s: the shape prior's weight must be a number above 0, not %r" % (path, weight))
     what = "shape prior (it needs the mean shape and the identity modes)"
-    with _open_npz(path, "shape prior") as data:
-        mean = np.asarray(_first(data, ("neutral", "mean"), path, what), np.float64)
-        all_modes = np.asarray(_first(data, ("identity_modes", "modes"), path, what), np.float64)
-        sd = np.asarray(data["sd"], np.float64) if "sd" in data.files else None
-        units = str(data["units"]) if "units" in data.files else ""
+    _open_npz(path, "shape prior").close()
+    pack = _pack_rows(path, template_vertex_count)
+    if pack:
+        pack, rows = pack
+        mean, all_modes, sd, units = pack.vertices[rows], pack.identity_modes[:, rows], None, pack.units
+    else:
+        with _open_npz(path, "shape prior") as data:
+            mean = np.asarray(_first(data, ("neutral", "mean"), path, what), np.float64)
+            all_modes = np.asarray(_first(data, ("identity_modes", "modes"), path, what), np.float64)
+            sd = np.asarray(data["sd"], np.float64) if "sd" in data.files else None
+            units = str(data["units"]) if "units" in data.files else ""
     if mean.ndim != 2 or mean.shape[1] != 3:
         raise HyojoError("%s: the mean shape must be (vertices, 3), not %s" % (path, mean.shape))
     if mean.shape[0] != template_vertex_count:
@@ -124,11 +149,17 @@ def read_blendshapes(path, template_vertex_count, template_units=""):
     """Reads a blendshape .npz (expression deltas) for a template of `template_vertex_count`
     vertices in `template_units`. Errors name the file and the field."""
     path = os.fspath(path)
-    with _open_npz(path, "blendshape file") as data:
-        deltas = np.asarray(_first(data, ("expression_deltas", "blendshapes"), path,
-                                   "blendshape file (it needs the expression deltas)"), np.float64)
-        names = [str(n) for n in data["expression_names"]] if "expression_names" in data.files else None
-        units = str(data["units"]) if "units" in data.files else ""
+    _open_npz(path, "blendshape file").close()
+    pack = _pack_rows(path, template_vertex_count)
+    if pack:
+        pack, rows = pack
+        deltas, names, units = pack.expression_deltas[:, rows], list(pack.expression_names), pack.units
+    else:
+        with _open_npz(path, "blendshape file") as data:
+            deltas = np.asarray(_first(data, ("expression_deltas", "blendshapes"), path,
+                                       "blendshape file (it needs the expression deltas)"), np.float64)
+            names = [str(n) for n in data["expression_names"]] if "expression_names" in data.files else None
+            units = str(data["units"]) if "units" in data.files else ""
     if deltas.ndim == 2 and deltas.shape[1] == 3 * template_vertex_count:
         deltas = deltas.reshape(deltas.shape[0], template_vertex_count, 3)
     if deltas.ndim != 3 or deltas.shape[2] != 3 or deltas.shape[0] == 0:

@@ -17,13 +17,16 @@ class DatabaseSettings:
                                            description="Folder with manifest.json or SUBJECT_EXPRESSION.obj|ply files")
     database_rows: bpy.props.CollectionProperty(type=HyojoDatabaseRow)
     template_mesh: bpy.props.StringProperty(name="Template", subtype="FILE_PATH",
-                                            description="Raw scans are registered onto this mesh (empty: the scan "
-                                                        "database's own template, if its manifest names one)")
-    template_landmarks: bpy.props.StringProperty(name="Template Landmarks", subtype="FILE_PATH")
+                                            description="Raw scans are registered onto this mesh (empty: the built-in "
+                                                        "face pack's, with its shape prior and blendshapes)")
+    template_landmarks: bpy.props.StringProperty(name="Template Landmarks", subtype="FILE_PATH",
+                                                 description="The template's landmarks (JSON, .pp or CSV), with a "
+                                                             "template of your own")
     shape_prior: bpy.props.StringProperty(name="Shape Prior", subtype="FILE_PATH",
                                           description="Optional .npz of identity modes in the template's topology "
                                                       "(e.g. ICT-FaceKit's), fitted to each neutral scan first: less "
-                                                      "sliding on the neck, cheeks and forehead")
+                                                      "sliding on the neck, cheeks and forehead (empty: the face pack's "
+                                                      "with its template; none: no prior)")
     shape_prior_modes: bpy.props.IntProperty(name="Prior Modes", default=0, min=0,
                                              description="Use the prior's first N modes; 0 uses all")
     shape_prior_weight: bpy.props.FloatProperty(name="Prior Weight", default=1.0, min=0.001, soft_max=10.0,
@@ -34,6 +37,7 @@ class DatabaseSettings:
                                           description="Optional .npz of the template's expression blendshapes "
                                                       "(e.g. ICT-FaceKit's 53), fitted on each subject's neutral "
                                                       "before its expressions are tracked: truer lip, jaw and "
-                                                      "cheek motion")
+                                                      "cheek motion (empty: the face pack's with its template; none: "
+                                                      "none)")
     skip_failed: bpy.props.BoolProperty(name="Skip Failed Scans", default=False,
                                         description="Build from the scans that registered instead of stopping")
