@@ -251,6 +251,11 @@ def _animate_one(args, quiet=False):
             raise HyojoError(reasons[0] if reasons else "Blender stopped (exit code %d)" % r.returncode)
 
 
+# The reading corpus ships with the tests, so `bin/hyojo evaluate` finds it in a source checkout only.
+JSUT_KANA_IN_SOURCE_TREE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                        "blender_tests", "data", "jsut_basic5000", "basic5000_kana.tsv")
+
+
 def cmd_evaluate(args):
     from .core.model.database import load_database
     from .core.model.evaluation import evaluate
@@ -265,8 +270,13 @@ def cmd_evaluate(args):
     except ValueError:
         raise HyojoError("--strengths must be numbers separated by commas, got %r" % args.strengths) from None
     db = load_database(args.db, progress=ProgressLine("evaluate: reading"))
+    speech = None
+    if not args.no_speech:
+        from .core.speech.speech_evidence import speech_numbers
+        sys.stderr.write("evaluate: reading the speech corpus %s\n" % args.reading_corpus)
+        speech = speech_numbers(args.reading_corpus, args.alignment, args.reading_limit)
     report = evaluate(db, methods=methods, strengths=strengths, words=not args.no_words,
-                      progress=ProgressLine("evaluate"), max_subjects=args.max_subjects)
+                      progress=ProgressLine("evaluate"), max_subjects=args.max_subjects, speech=speech)
     summary = write_report(report, args.out_dir)
     sys.stderr.write("evaluate: wrote %s (report.json, plots)\n" % summary)
 
@@ -395,7 +405,13 @@ def make_parser():
     ev.add_argument("--methods", default=",".join(METHODS))
     ev.add_argument("--strengths", default="0,0.5,1,2")
     ev.add_argument("--max-subjects", type=int, default=None, help="hold out only the first N subjects")
-    ev.add_argument("--no-words", action="store_true", help="skip the ten-word DTW test")
+    ev.add_argument("--no-words", action="store_true", help="skip the ten-word test (lip-reading and DTW observers)")
+    ev.add_argument("--no-speech", action="store_true", help="skip the speech numbers (reading, alignment)")
+    ev.add_argument("--reading-corpus", default=JSUT_KANA_IN_SOURCE_TREE,
+                    help="TSV of id, text, official kana (default: the JSUT basic5000 set in the source tree)")
+    ev.add_argument("--reading-limit", type=int, default=None, help="read only the corpus's first N sentences")
+    ev.add_argument("--alignment", metavar="FILE.json",
+                    help="the alignment benchmark's results (mora-boundary error on synthetic recordings)")
     ev.set_defaults(run=cmd_evaluate)
 
     from . import cli_morae

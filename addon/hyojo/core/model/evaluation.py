@@ -11,9 +11,13 @@ their real scans:
   method and strength (rows shown, columns chosen), with the held-out subjects' real expressions as
   the ceiling, and a continuous score: the observer's margin (the signed distance from the shape to
   the nearest boundary of its class, in units of the mean distance between class means);
-* word observer: each of the paper's ten words is keyed with Hyojo's speech plan twice, once with
-  the generated shapes and once with the subject's real shapes (the references); a clip is
-  labelled by the reference nearest to it by dynamic time warping of the face-region trajectory.
+* the same observer on generated shapes with the held-out subject's own articulation added
+  (``articulation_noise``): it does not saturate, so its accuracy shows what q does;
+* word observers (``word_observers``): each of the paper's ten words keyed with the generated
+  shapes is read by a lip reader (mouth states by frame, edit distance) and by DTW of the
+  trajectory, at the default rate, at 8 morae/s and with a smile layered;
+* speech numbers (``speech.speech_evidence``): reading accuracy on a corpus, and the alignment
+  error on synthetic recordings when its results are given.
 
 The face region is the set of vertices that move: mean displacement over the database at least
 REGION_SHARE of the largest (on the ICT corpus: mouth, jaw, cheeks, lower lids).
@@ -22,9 +26,10 @@ import numpy as np
 
 from ..expressions import LEARNT_EXPRESSIONS
 from ..scan.units import MM_PER_UNIT
+from .articulation_noise import ArticulationNoiseCurve
 from .model import build_model
+from .word_observers import OBSERVERS, PAPER_WORDS, observe_words, word_conditions, word_tracks
 
-PAPER_WORDS = ["大学", "アメリカ", "イタリア", "キネクト", "ウミガメ", "ブラジル", "映像", "エジプト", "ソビエト", "法政"]
 REGION_SHARE = 0.1
 NO_TRANSFER = "none"  # the real model's class means at every q (transfer vectors zeroed)
 
@@ -78,38 +83,22 @@ class NearestMeanObserver:
         return p / p.sum()
 
 
-def _dtw(a, b):
-    """Dynamic-time-warping distance between two trajectories (frames x features)."""
-    cost = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
-    n, m = cost.shape
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for i in range(1, n + 1):
-        for j in range(1, m + 1):
-            acc[i, j] = cost[i - 1, j - 1] + min(acc[i - 1, j], acc[i, j - 1], acc[i - 1, j - 1])
-    return acc[n, m] / (n + m)
-
-
-def word_tracks(fps=24):
-    """The speech plan's per-frame key weights (frames x 7) for each paper word, read as the paper
-    spells them (映像 e i o u), so the evaluation repeats the paper's."""
-    from ..speech.morae import text_to_morae
-    from ..speech.mouth_plan import LEAD_SECONDS, mouth_track
-    from ..speech.timing import plan_timing
-    return [mouth_track(plan_timing(text_to_morae(w, spelling=True), fps=fps, start=LEAD_SECONDS)).weights for w in PAPER_WORDS]
-
-
 def evaluate(db, methods=("rbf", "linear", "lda"), strengths=(0.0, 0.5, 1.0, 2.0), words=True, progress=None,
-             max_subjects=None):
-    """Leave-one-subject-out over `db`; returns the report dict (see the module docstring)."""
+             max_subjects=None, speech=None):
+    """Leave-one-subject-out over `db`; returns the report dict (see the module docstring).
+    ``speech``: the speech numbers (``speech_evidence.speech_numbers``) to carry in the report."""
     region = face_region(db)
     subjects = db.subjects[:max_subjects] if max_subjects else db.subjects
-    tally = _Tally(methods, strengths, region, MM_PER_UNIT.get(db.units, 1.0), word_tracks() if words else [])
+    tracks = {name: word_tracks(rate, smile) for name, (rate, smile) in word_conditions().items()} if words else {}
+    tally = _Tally(methods, strengths, region, MM_PER_UNIT.get(db.units, 1.0), tracks)
     for n, subject in enumerate(subjects):
         tally.hold_out(db, subject)
         if progress:
             progress((n + 1) / len(subjects), "held out %s" % subject)
-    return tally.report(db, len(subjects))
+    report = tally.report(db, len(subjects))
+    if speech is not None:
+        report["speech"] = speech
+    return report
 
 
 def _percent(matrix):
@@ -127,14 +116,17 @@ class _Tally:
 
     def __init__(self, methods, strengths, region, to_mm, tracks):
         self.methods, self.strengths, self.region = list(methods), strengths, region
-        self.to_mm, self.tracks = to_mm, tracks  # tracks: the paper words' key weights; none skips the word test
+        self.to_mm, self.tracks = to_mm, tracks  # condition -> the paper words' key weights; none skips words
         self.variants = self.methods + ([NO_TRANSFER] if methods else [])
         k = len(LEARNT_EXPRESSIONS)
         self.confusion = {v: {q: np.zeros((k, k), int) for q in strengths} for v in self.variants}
         self.score = {v: {q: [] for q in strengths} for v in self.variants}
         self.errors = {v: {q: {"mean_mm": [], "p95_mm": [], "relative": []} for q in strengths} for v in self.variants}
         self.ceiling = np.zeros((k, k), int)
-        self.word_confusion = {v: np.zeros((len(PAPER_WORDS), len(PAPER_WORDS)), int) for v in self.methods}
+        self.noise_curve = ArticulationNoiseCurve(self.variants)
+        n = len(PAPER_WORDS)
+        self.word_confusion = {m: {o.name: {c: np.zeros((n, n), int) for c in tracks} for o in OBSERVERS}
+                               for m in self.methods}
 
     def hold_out(self, db, subject):
         """Models from the other subjects, scored on this one's real expressions."""
@@ -153,6 +145,7 @@ class _Tally:
             model = build_model(train, method=method)
             for variant in (method, NO_TRANSFER) if method == self.methods[0] else (method,):
                 self._generated(variant, model, observer, real_disp)
+                self.noise_curve.add(variant, model.displacement, observer, real_disp, transfer=variant != NO_TRANSFER)
             if self.tracks and all(v is not None for v in real_disp.values()):
                 self._words(method, model, real_disp)
 
@@ -173,15 +166,10 @@ class _Tally:
                                                 / max(np.linalg.norm(real_disp[e][region]), 1e-12)))
 
     def _words(self, method, model, real_disp):
-        """Each word keyed with the generated shapes, labelled by the nearest real-shape reference."""
+        """Each word keyed with the generated shapes, read by every word observer."""
         gen = np.stack([model.displacement(e, 1.0)[self.region].ravel() for e in LEARNT_EXPRESSIONS])
         ref = np.stack([real_disp[e][self.region].ravel() for e in LEARNT_EXPRESSIONS])
-        # Trajectories in the 7-D space of the subject's real expressions (least squares).
-        basis = np.linalg.pinv(ref.T)
-        references = [(w @ ref) @ basis.T for w in self.tracks]
-        for i, w in enumerate(self.tracks):
-            clip = (w @ gen) @ basis.T
-            self.word_confusion[method][i, int(np.argmin([_dtw(clip, r) for r in references]))] += 1
+        observe_words(ref, gen, self.tracks, self.word_confusion[method])
 
     def report(self, db, held_out):
         strengths, variants = self.strengths, self.variants
@@ -202,8 +190,13 @@ class _Tally:
                       "table2_impression_transfer_percent": PAPER_TABLE_2_TRANSFER,
                       "table3_words_diagonal_percent": PAPER_TABLE_3_WORDS_DIAGONAL},
         }
+        report["articulation_noise"] = self.noise_curve.report(_percent, _accuracy)
         if self.tracks:
-            report["words"] = {"words": PAPER_WORDS,
-                               **{m: {"confusion_percent": _percent(self.word_confusion[m]),
-                                      "accuracy": _accuracy(self.word_confusion[m])} for m in self.methods}}
+            report["words"] = {"words": PAPER_WORDS, "observers": [o.name for o in OBSERVERS],
+                               "conditions": {c: {"morae_per_second": r, "smile": s}
+                                              for c, (r, s) in word_conditions().items() if c in self.tracks},
+                               **{m: {o: {c: {"confusion_percent": _percent(matrix), "accuracy": _accuracy(matrix)}
+                                          for c, matrix in by_condition.items()}
+                                      for o, by_condition in self.word_confusion[m].items()}
+                                  for m in self.methods}}
         return report

@@ -8,6 +8,8 @@ from ..atomic import write_text_atomically
 from .evaluation import NO_TRANSFER
 
 SHORT = ["a", "i", "u", "e", "o", "smile_c", "smile_o"]
+# The paper's words in romaji: the plots' fonts need not have kana
+WORD_LABELS = ["daigaku", "amerika", "itaria", "kinekuto", "umigame", "burajiru", "eizou", "ejiputo", "sobieto", "housei"]
 
 
 def _heatmap(ax, matrix, labels, title):
@@ -25,6 +27,104 @@ def _heatmap(ax, matrix, labels, title):
             if m[i, j] >= 0.5:
                 ax.text(j, i, "%.0f" % m[i, j], ha="center", va="center", fontsize=6,
                         color="white" if m[i, j] > 60 else "black")
+
+
+OBSERVER_TITLES = {"lip_reading": "lip reading", "dtw": "DTW"}
+
+
+def _word_confusions(plt, report, path):
+    """Both word observers (rows) at every condition (columns), for the first method."""
+    words, method = report["words"], report["methods"][0]
+    observers, conditions = words["observers"], list(words["conditions"])
+    fig, axes = plt.subplots(len(observers), len(conditions), figsize=(3.6 * len(conditions), 3.6 * len(observers)),
+                             squeeze=False)
+    labels = WORD_LABELS if len(words["words"]) == len(WORD_LABELS) else ["w%d" % (k + 1) for k in range(len(words["words"]))]
+    for r, observer in enumerate(observers):
+        for c, condition in enumerate(conditions):
+            cell = words[method][observer][condition]
+            setting = words["conditions"][condition]
+            _heatmap(axes[r][c], cell["confusion_percent"], labels, "%s, %s: %.0f%%\n(%g morae/s, smile %g, %s)" % (
+                OBSERVER_TITLES.get(observer, observer), condition, 100 * cell["accuracy"],
+                setting["morae_per_second"], setting["smile"], method))
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _noise_curves(plt, report, path):
+    """Accuracy against q with the held-out subjects' own articulation added, per method and noise
+    scale; the per-expression curves of the first method at the middle scale beside it."""
+    noise = report["articulation_noise"]
+    q, scales = noise["strengths"], noise["scales"]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    styles = ["-", "--", ":"]
+    for k, scale in enumerate(scales):
+        for n, variant in enumerate(report["methods"] + [NO_TRANSFER]):
+            curve = noise["variants"][variant][str(scale)]["accuracy"]
+            ax1.plot(q, [100 * a for a in curve], styles[k % len(styles)], color="C%d" % n, marker="o", markersize=3,
+                     label=("no transfer" if variant == NO_TRANSFER else variant) + ", noise x%g" % scale)
+    ax1.set_xlabel("strength q")
+    ax1.set_ylabel("recognised, % (own articulation added)")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=6, ncol=2)
+    scale = str(scales[len(scales) // 2])
+    per = np.asarray(noise["variants"][report["methods"][0]][scale]["per_expression_percent"])
+    for c, name in enumerate(SHORT):
+        ax2.plot(q, per[:, c], marker="o", markersize=3, label=name)
+    ax2.set_xlabel("strength q")
+    ax2.set_ylabel("recognised, %% per expression (%s, noise x%s)" % (report["methods"][0], scale))
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _noise_lines(report):
+    noise = report["articulation_noise"]
+    lines = ["", "Observer with the held-out subjects' own articulation added (x scale), accuracy at q = "
+             + ", ".join("%g" % q for q in noise["strengths"]) + ":", "",
+             "| variant | noise | accuracy % by q | peak |", "|---|---|---|---|"]
+    for variant, by_scale in noise["variants"].items():
+        for scale, cell in by_scale.items():
+            lines.append("| %s | x%s | %s | %.1f%% at q = %g |" % (
+                "no transfer" if variant == NO_TRANSFER else variant, "%g" % float(scale),
+                " / ".join("%.1f" % (100 * a) for a in cell["accuracy"]), 100 * cell["peak"]["accuracy"],
+                cell["peak"]["q"]))
+    return lines
+
+
+def _word_lines(report):
+    words = report["words"]
+    conditions = list(words["conditions"])
+    lines = ["", "Words recognised (%), generated shapes at q = 1 against the subject's real-shape references:", "",
+             "| method | observer | " + " | ".join(conditions) + " |", "|---|---|" + "---|" * len(conditions)]
+    for m in report["methods"]:
+        for observer in words["observers"]:
+            lines.append("| %s | %s | %s |" % (m, OBSERVER_TITLES.get(observer, observer), " | ".join(
+                "%.0f" % (100 * words[m][observer][c]["accuracy"]) for c in conditions)))
+    lines.append("")
+    lines.append("Paper Table 3 (people): %.0f%% on average." % np.mean(report["paper"]["table3_words_diagonal_percent"]))
+    return lines
+
+
+def _speech_lines(speech):
+    reading, alignment = speech["reading"], speech["alignment"]
+    lines = [""]
+    if reading.get("available"):
+        lines.append("Reading as said (%s, %d sentences, %s): %.2f%% of morae wrong, %.1f%% of sentences exact, lip "
+                     "closures %.1f%% recall / %.1f%% precision." % (
+                         reading["corpus"], reading["sentences"], reading["dictionary"],
+                         100 * reading["mora_error_rate"], 100 * reading["sentence_accuracy"],
+                         100 * reading["closure_recall"], 100 * reading["closure_precision"]))
+    else:
+        lines.append("Reading accuracy: not measured (%s)." % reading["reason"])
+    if alignment.get("available"):
+        lines.append("Alignment to synthetic recordings (%s): %s" % (alignment["source"], json.dumps(
+            {k: v for k, v in alignment.items() if k not in ("available", "source")}, ensure_ascii=False)))
+    else:
+        lines.append("Alignment error on synthetic recordings: not measured (%s)." % alignment["reason"])
+    return lines
 
 
 def write_report(report, out_dir):
@@ -65,14 +165,8 @@ def write_report(report, out_dir):
     plt.close(fig)
 
     if "words" in report:
-        words = report["words"]["words"]
-        fig, axes = plt.subplots(1, len(methods), figsize=(4.2 * len(methods), 4.0))
-        for ax, m in zip(np.atleast_1d(axes), methods):
-            _heatmap(ax, report["words"][m]["confusion_percent"], ["w%d" % (k + 1) for k in range(len(words))],
-                     "words, %s (DTW observer)" % m)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out_dir, "confusion_words.png"), dpi=110)
-        plt.close(fig)
+        _word_confusions(plt, report, os.path.join(out_dir, "confusion_words.png"))
+    _noise_curves(plt, report, os.path.join(out_dir, "articulation_noise.png"))
 
     lines = ["# Evaluation summary", "",
              "Database: %(root)s, %(subjects)d subjects (%(held_out)d held out in turn), face region "
@@ -86,9 +180,10 @@ def write_report(report, out_dir):
         lines.append("| %s | %s |" % (v if v != NO_TRANSFER else "no transfer", " | ".join(cells)))
     lines += ["", "Observer on the held-out subjects' real scans (ceiling): %.1f%%."
               % (100 * report["ceiling_real_expressions"]["accuracy"])]
+    lines += _noise_lines(report)
     if "words" in report:
-        lines += ["", "Words (DTW observer, generated vs real-shape references): " +
-                  ", ".join("%s %.0f%%" % (m, 100 * report["words"][m]["accuracy"]) for m in methods) +
-                  " (paper Table 3, people: %.0f%% on average)." % np.mean(report["paper"]["table3_words_diagonal_percent"])]
+        lines += _word_lines(report)
+    if "speech" in report:
+        lines += _speech_lines(report["speech"])
     write_text_atomically(os.path.join(out_dir, "summary.md"), "\n".join(lines) + "\n")
     return os.path.join(out_dir, "summary.md")

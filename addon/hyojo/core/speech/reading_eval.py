@@ -54,7 +54,7 @@ def tokens(morae):
     return out
 
 
-def _align(a, b):
+def levenshtein_alignment(a, b):
     """Levenshtein alignment of two token lists: (distance, pairs of aligned indices)."""
     n, m = len(a), len(b)
     d = [[0] * (m + 1) for _ in range(n + 1)]
@@ -105,7 +105,7 @@ def score(sentences, options=None):
     for sentence, (morae, warnings) in zip(sentences, read):
         ours = tokens(morae)
         reference = tokens(segment(sentence.kana, strict=False))
-        distance, pairs = _align([t for t, _ in ours], [t for t, _ in reference])
+        distance, pairs = levenshtein_alignment([t for t, _ in ours], [t for t, _ in reference])
         result.sentences += 1
         result.warned += bool(warnings)
         result.morae += len(reference)
