@@ -61,11 +61,12 @@ demo-ict: build
 	  --out out/demo-ict.blend --contact-sheet out/demo-ict_contact_sheet.png --render out/demo-ict.mp4
 	@echo "demo-ict: wrote out/demo-ict.mp4 and out/demo-ict_contact_sheet.png"
 
-# The committed evaluation (docs/evaluation.md): 40 ICT-derived subjects, seed 0, all methods.
+# The committed evaluation (docs/evaluation.md): 40 ICT-derived subjects, seed 0, all methods, with
+# the reading measured on JSUT; ALIGNMENT=FILE.json adds the alignment benchmark's results.
 evaluate: build
 	@test -f $(SHARED)/tools/make_face_db.py || { echo "evaluate: needs ../shared/tools/make_face_db.py"; exit 1; }
 	$(PYTHON) $(SHARED)/tools/make_face_db.py --out out/eval/db --subjects 40 --seed 0
-	bin/hyojo evaluate --db out/eval/db --out-dir out/eval
+	bin/hyojo evaluate --db out/eval/db --out-dir out/eval $(if $(ALIGNMENT),--alignment $(ALIGNMENT))
 	mkdir -p docs/images/evaluation && cp out/eval/*.png docs/images/evaluation/
 	@echo "evaluate: out/eval/summary.md; plots copied to docs/images/evaluation/"
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..expressions import LEARNT_EXPRESSIONS
 
-NOISE_STRENGTHS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
+NOISE_STRENGTHS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)
 NOISE_SCALES = (1.0, 2.0, 3.0)
 
 

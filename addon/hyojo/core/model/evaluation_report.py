@@ -56,7 +56,7 @@ def _noise_curves(plt, report, path):
     scale; the per-expression curves of the first method at the middle scale beside it."""
     noise = report["articulation_noise"]
     q, scales = noise["strengths"], noise["scales"]
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.6))
     styles = ["-", "--", ":"]
     for k, scale in enumerate(scales):
         for n, variant in enumerate(report["methods"] + [NO_TRANSFER]):
@@ -66,7 +66,7 @@ def _noise_curves(plt, report, path):
     ax1.set_xlabel("strength q")
     ax1.set_ylabel("recognised, % (own articulation added)")
     ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=6, ncol=2)
+    ax1.legend(fontsize=6, ncol=len(scales), loc="upper center", bbox_to_anchor=(0.5, -0.16))
     scale = str(scales[len(scales) // 2])
     per = np.asarray(noise["variants"][report["methods"][0]][scale]["per_expression_percent"])
     for c, name in enumerate(SHORT):
@@ -74,7 +74,7 @@ def _noise_curves(plt, report, path):
     ax2.set_xlabel("strength q")
     ax2.set_ylabel("recognised, %% per expression (%s, noise x%s)" % (report["methods"][0], scale))
     ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=7)
+    ax2.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -102,7 +102,7 @@ def _word_lines(report):
     for m in report["methods"]:
         for observer in words["observers"]:
             lines.append("| %s | %s | %s |" % (m, OBSERVER_TITLES.get(observer, observer), " | ".join(
-                "%.0f" % (100 * words[m][observer][c]["accuracy"]) for c in conditions)))
+                "%.1f" % (100 * words[m][observer][c]["accuracy"]) for c in conditions)))
     lines.append("")
     lines.append("Paper Table 3 (people): %.0f%% on average." % np.mean(report["paper"]["table3_words_diagonal_percent"]))
     return lines
