@@ -27,7 +27,7 @@ LAYERED_SMILE = 0.5
 VOWELS = "aiueo"
 REST_STATE = "-"
 # A frame is "near rest" when its displacement from the rest face is below this share of the
-# subject's smallest real vowel (on the ICT corpus the smallest is i, about 0.6 of a).
+# subject's smallest real vowel (on the ICT corpus the smallest is i, 0.3-0.45 of a).
 REST_SHARE = 0.3
 
 
