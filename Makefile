@@ -11,6 +11,7 @@ all: build
 
 deps:
 	@bin/install-deps
+	@bin/install-gltf-validator
 
 build: deps
 	mkdir -p $(BUILD) && cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON) \

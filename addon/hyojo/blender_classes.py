@@ -23,7 +23,8 @@ def _classes():
     from .editor.model.ops import HYOJO_OT_build_model, HYOJO_OT_load_model, HYOJO_OT_save_model_as
     from .editor.model.panel import HYOJO_PT_model
     from .editor.model.property_group import HyojoSceneSettings
-    from .editor.render.ops import HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet, HYOJO_OT_setup_render
+    from .editor.render.ops import (HYOJO_OT_export_gltf, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
+                                    HYOJO_OT_setup_render)
     from .editor.render.panel import HYOJO_PT_render
     from .editor.render.property_group import HyojoRenderSettings
     from .editor.speech.ops import HYOJO_OT_animate_speech
@@ -37,7 +38,7 @@ def _classes():
             HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions,
             HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate,
             HyojoRenderSettings, HYOJO_OT_setup_render, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
-            HYOJO_PT_render]
+            HYOJO_OT_export_gltf, HYOJO_PT_render]
 
 
 # (type, attribute) of every setting the add-on adds to Blender's types; _setting_properties()

@@ -209,22 +209,30 @@ def _animate_each_line(args):
         raise SystemExit(3)
 
 
-def _animate_one(args, quiet=False):
+def _find_blender():
     import shutil
+    blender = shutil.which(os.environ.get("BLENDER", "blender"))
+    if not blender:
+        raise HyojoError("Blender is not installed (Debian package blender), or set BLENDER to its path")
+    return blender
+
+
+def _animate_one(args, quiet=False):
     import subprocess
     import tempfile
-    if not (args.out or args.render or args.contact_sheet):
-        raise HyojoError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
+    if not (args.out or args.render or args.contact_sheet or args.export):
+        raise HyojoError("give --out scene.blend, --render clip.mp4, --contact-sheet sheet.png or --export face.glb")
     if args.render and not args.render.lower().endswith(".mp4"):
         raise HyojoError("%s: --render writes MP4 files; name it .mp4" % args.render)
     for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
         if path and not os.path.exists(path):
             raise HyojoError("%s: file not found" % path)
-    blender = shutil.which(os.environ.get("BLENDER", "blender"))
-    if not blender:
-        raise HyojoError("Blender is not installed (Debian package blender), or set BLENDER to its path")
+    blender = _find_blender()
+    if args.export and not args.export.lower().endswith(".glb"):
+        raise HyojoError("%s: --export writes binary glTF; name it .glb" % args.export)
     job = {k: (os.path.abspath(v) if isinstance(v, str) and k in ("model", "face", "landmarks", "script", "voicevox",
-                                                                    "lab", "wav", "out", "render", "contact_sheet")
+                                                                    "lab", "wav", "out", "render", "contact_sheet",
+                                                                    "export")
                else v) for k, v in vars(args).items() if k not in ("run", "command", "each_line", "out_dir")}
     job["resolution"] = [int(x) for x in args.resolution.lower().split("x")]
     with tempfile.TemporaryDirectory() as tmp:
@@ -249,6 +257,26 @@ def _animate_one(args, quiet=False):
             raise HyojoError("some lines failed (see above)") if quiet else SystemExit(3)
         if r.returncode != 0:
             raise HyojoError(reasons[0] if reasons else "Blender stopped (exit code %d)" % r.returncode)
+
+
+def cmd_export(args):
+    """A .blend's Hyojo face and its speech to glTF, by Blender's own exporter in a headless Blender."""
+    import subprocess
+    if not os.path.exists(args.blend):
+        raise HyojoError("%s: file not found" % args.blend)
+    if not args.out.lower().endswith(".glb"):
+        raise HyojoError("%s: the export writes binary glTF; name it .glb" % args.out)
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "jobs", "export_job.py")
+    r = subprocess.run([_find_blender(), "-b", "--factory-startup", os.path.abspath(args.blend), "--python", script,
+                        "--", os.path.abspath(args.out), *([args.object] if args.object else [])],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines = [line for line in r.stderr.splitlines() if line.startswith(("export:", "Traceback", "  "))]
+    sys.stderr.write("".join(line + "\n" for line in lines))
+    if r.returncode != 0:
+        errors = [line.split("error:", 1)[1].strip() for line in lines if "error:" in line]
+        raise HyojoError(errors[0] if errors else "Blender stopped (exit code %d)" % r.returncode)
+    summary = next(line for line in r.stdout.splitlines() if line.startswith("HYOJO_SUMMARY "))
+    _write_json(json.loads(summary.split(" ", 1)[1]))
 
 
 def cmd_evaluate(args):
@@ -374,6 +402,7 @@ def make_parser():
     an.add_argument("--out", help="write the scene as a .blend")
     an.add_argument("--render", help="render an MP4 (H.264) clip")
     an.add_argument("--contact-sheet", help="render a PNG with one tile per mouth target")
+    an.add_argument("--export", help="write the face and its speech as glTF (.glb): morph targets and weights")
     an.add_argument("--rate", type=float, help="morae per second (default 6.5)")
     an.add_argument("--a", type=float, help="sigmoid coefficient (default 10)")
     an.add_argument("--smile", type=float, default=0.0)
@@ -388,6 +417,12 @@ def make_parser():
                     help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
     an.add_argument("--out-dir", help="folder for --each-line clips")
     an.set_defaults(run=cmd_animate)
+
+    ex = sub.add_parser("export", help="a .blend's Hyojo face and speech to glTF (.glb) in headless Blender")
+    ex.add_argument("--blend", required=True, help="a scene saved by animate --out or from the add-on")
+    ex.add_argument("--out", required=True, help="the .glb to write")
+    ex.add_argument("--object", help="the face object (default: the one with Hyojo keys)")
+    ex.set_defaults(run=cmd_export)
 
     ev = sub.add_parser("evaluate", help="leave-one-subject-out evaluation with machine observers")
     ev.add_argument("--db", required=True)

@@ -12,7 +12,7 @@ from mathutils import Matrix, Vector
 
 from ..core.atomic import replacing
 from ..core.errors import HyojoError
-from .speech_keys import sequencer_strips
+from .compat import sequencer_strips, use_eevee
 
 MATERIAL = "Hyojo skin"
 # Framing from the landmarks: the picture's centre lies this share of the way from the eyes to the
@@ -72,22 +72,6 @@ def skin_material(obj):
     return material
 
 
-# EEVEE's engine id is BLENDER_EEVEE up to 4.1, BLENDER_EEVEE_NEXT in 4.2-4.5 and BLENDER_EEVEE
-# again from 5.0: ask Blender which it takes rather than guess from the version number.
-EEVEE_ENGINE_IDS = ("BLENDER_EEVEE_NEXT", "BLENDER_EEVEE")
-
-
-def _use_eevee(scene):
-    for engine_id in EEVEE_ENGINE_IDS:
-        try:
-            scene.render.engine = engine_id
-            return
-        except TypeError:  # not an engine of this Blender
-            continue
-    raise HyojoError("this Blender has no EEVEE engine (tried %s): render with Cycles or Workbench"
-                     % ", ".join(EEVEE_ENGINE_IDS))
-
-
 def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", resolution=(960, 720), fps=24,
           samples=16):
     """Camera, lights, material and render settings for `obj`; returns the camera object."""
@@ -130,7 +114,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
         scene.cycles.samples = max(16, samples)
         scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
     elif engine == "EEVEE":
-        _use_eevee(scene)
+        use_eevee(scene)
         scene.eevee.taa_render_samples = samples
     else:
         scene.render.engine = "BLENDER_WORKBENCH"

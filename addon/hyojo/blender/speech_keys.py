@@ -3,10 +3,36 @@ and the voice as a sound strip. Replacing an utterance removes only Hyojo's own 
 import bpy
 import numpy as np
 
+from .compat import action_fcurves, key_action, sequencer_strips
+
 UTTERANCE_TAG = "hyojo_utterance"
 TRACK_NAME = "Hyojo speech"
 # A keyed weight this close to 1 is a target, not a transition (keys are float32).
 FULL_WEIGHT = 0.999
+
+
+def write_linear_keys(fcurves, key_name, frames, values):
+    """One F-curve on shape key `key_name`'s value, linearly keyed at `frames` (no per-key Python)."""
+    n = len(frames)
+    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+    fcurve = fcurves.new('key_blocks["%s"].value' % key_name)
+    fcurve.keyframe_points.add(n)
+    co = np.empty(2 * n, np.float32)
+    co[0::2] = frames
+    co[1::2] = values
+    fcurve.keyframe_points.foreach_set("co", co)
+    fcurve.keyframe_points.foreach_set("interpolation", np.full(n, linear, np.int32))
+    fcurve.update()
+    return fcurve
+
+
+def weights_action(name, frames, weights, key_names):
+    """A Key Action keying weights (n, channels) at `frames` on the keys `key_names`, linearly."""
+    action = key_action(name)
+    fcurves = action_fcurves(action)
+    for c, key_name in enumerate(key_names):
+        write_linear_keys(fcurves, key_name, frames, weights[:, c])
+    return action
 
 
 def utterance_strips(key):
@@ -31,7 +57,7 @@ def peak_frames(key):
     worth a picture each (a contact sheet's tiles)."""
     frames = []
     for _track, strip in utterance_strips(key):
-        fcurves = list(strip.action.fcurves)
+        fcurves = list(action_fcurves(strip.action))
         for k in range(len(fcurves[0].keyframe_points)):
             if max(fc.keyframe_points[k].co[1] for fc in fcurves) > FULL_WEIGHT:
                 frames.append(int(strip.frame_start + fcurves[0].keyframe_points[k].co[0]))
@@ -55,21 +81,8 @@ def key_utterance(obj, frames, weights, key_names, start_frame, label):
     """Keys `weights` (n, channels) at `frames` (from 0) on the keys `key_names` as a new Action,
     placed as an NLA strip at `start_frame`. Returns the strip."""
     key = obj.data.shape_keys
-    action = bpy.data.actions.new("Hyojo: %s" % label)
+    action = weights_action("Hyojo: %s" % label, frames, weights, key_names)
     action[UTTERANCE_TAG] = label
-    if bpy.app.version < (4, 4, 0):
-        action.id_root = "KEY"
-    n = len(frames)
-    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
-    for c, name in enumerate(key_names):
-        fcurve = action.fcurves.new('key_blocks["%s"].value' % name)
-        fcurve.keyframe_points.add(n)
-        co = np.empty(2 * n, np.float32)
-        co[0::2] = frames
-        co[1::2] = weights[:, c]
-        fcurve.keyframe_points.foreach_set("co", co)
-        fcurve.keyframe_points.foreach_set("interpolation", np.full(n, linear, np.int32))
-        fcurve.update()
     ad = key.animation_data or key.animation_data_create()
     remove_utterances(key, start_frame + frames[0], start_frame + frames[-1])
     for name in key_names:  # outside utterances the mouth rests at neutral
@@ -101,33 +114,20 @@ def key_baked(obj, frames, shapes, start_frame, label):
     prefix = "hyojo_bake:%s:" % label
     for block in [b for b in key.key_blocks if b.name.startswith(prefix)]:
         obj.shape_key_remove(block)
-    action = bpy.data.actions.new("Hyojo bake: %s" % label)
+    action = key_action("Hyojo bake: %s" % label)
     action[UTTERANCE_TAG] = label
-    if bpy.app.version < (4, 4, 0):
-        action.id_root = "KEY"
-    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
+    fcurves = action_fcurves(action)
     for frame, shape in zip(frames, shapes):
         block = obj.shape_key_add(name="%s%04d" % (prefix, frame), from_mix=False)
         block.data.foreach_set("co", (basis + shape).ravel())
         block.value = 0.0
-        fcurve = action.fcurves.new('key_blocks["%s"].value' % block.name)
-        fcurve.keyframe_points.add(3)
-        fcurve.keyframe_points.foreach_set("co", np.array([frame - 1, 0, frame, 1, frame + 1, 0], np.float32))
-        fcurve.keyframe_points.foreach_set("interpolation", np.full(3, linear, np.int32))
-        fcurve.update()
+        write_linear_keys(fcurves, block.name, [frame - 1, frame, frame + 1], [0.0, 1.0, 0.0])
     ad = key.animation_data or key.animation_data_create()
     track = next((t for t in ad.nla_tracks if t.name == TRACK_NAME + " (baked)"), None) or ad.nla_tracks.new()
     track.name = TRACK_NAME + " (baked)"
     strip = track.strips.new(action.name, int(start_frame), action)
     strip.extrapolation = "NOTHING"
     return strip
-
-
-def sequencer_strips(editor, nested=False):
-    """The sequence editor's strips (with those inside meta strips when `nested`). Blender 5.0
-    renamed `sequences` and `sequences_all` to `strips` and `strips_all`; ask which it has."""
-    name = "strips" if hasattr(editor, "strips") else "sequences"
-    return getattr(editor, name + "_all" if nested else name)
 
 
 def add_sound(scene, path, start_frame, name="Hyojo voice"):

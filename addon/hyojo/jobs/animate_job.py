@@ -74,7 +74,7 @@ def run(job):
     api.setup_render(scene, obj, landmarks or template_landmarks_on(obj, model), view=job.get("view", "front"),
                      engine=job.get("engine", "EEVEE"), resolution=tuple(job.get("resolution", (960, 720))),
                      fps=scene.render.fps, samples=int(job.get("samples", 16)))
-    write_outputs(scene, job, ok, failed, start, end)
+    write_outputs(scene, obj, job, ok, failed, start, end)
     return 3 if failed else 0
 
 
@@ -100,7 +100,7 @@ def animate(obj, job, start):
     return ok, len(results) - len(ok)
 
 
-def write_outputs(scene, job, ok, failed, start, end):
+def write_outputs(scene, obj, job, ok, failed, start, end):
     """The .blend, contact sheet, movie and JSON summary the job asks for."""
     if job.get("out"):
         out = os.path.abspath(job["out"])
@@ -117,6 +117,9 @@ def write_outputs(scene, job, ok, failed, start, end):
                                                  labels=[label for _, label in tiles])
         summary.update(contact_sheet=path, tiles=count, grid=list(grid))
         say("wrote %s (%d tiles)" % (path, count))
+    if job.get("export"):
+        summary["export"] = api.export_gltf(scene, obj, job["export"], (start, end))
+        say("wrote %s" % job["export"])
     if job.get("render"):
         say("rendering frames %d-%d" % (start, end))
         summary["render"] = render.render_movie(scene, job["render"], start, end)

@@ -35,6 +35,7 @@ JA_JP = {
     "Render Contact Sheet": "コンタクトシートをレンダリング",
     "Movie": "動画",
     "Contact Sheet": "コンタクトシート",
+    "Export glTF": "glTFを書き出し",
     "Engine": "エンジン",
     "View": "視点",
     "Source": "入力",

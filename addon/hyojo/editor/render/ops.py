@@ -1,4 +1,5 @@
-"""Render operators: set up the preset on the active face, render the clip, render a contact sheet."""
+"""Render operators: set up the preset on the active face, render the clip, render a contact sheet,
+export the face and its speech as glTF."""
 from ... import api
 from ..common import FaceOperator, Progress, report_failure
 
@@ -55,4 +56,18 @@ class HYOJO_OT_render_contact_sheet(FaceOperator):
         finally:
             progress.end()
         self.report({"INFO"}, "Wrote %s (%d tiles)" % (path, tiles))
+        return {"FINISHED"}
+
+
+class HYOJO_OT_export_gltf(FaceOperator):
+    """Export the face with its expression keys as glTF morph targets and the speech as their animation"""
+    bl_idname = "hyojo.export_gltf"
+    bl_label = "Export glTF"
+
+    def execute(self, context):
+        try:
+            result = api.export_gltf(context.scene, context.active_object, context.scene.hyojo_render.gltf_path)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        self.report({"INFO"}, "Wrote %s (%d morph targets)" % (result["path"], len(result["targets"])))
         return {"FINISHED"}

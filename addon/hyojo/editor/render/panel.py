@@ -23,3 +23,5 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
         layout.prop(s, "sheet_path")
         layout.operator("hyojo.render_contact_sheet", icon="IMAGE_DATA")
+        layout.prop(s, "gltf_path")
+        layout.operator("hyojo.export_gltf", icon="EXPORT")

@@ -14,3 +14,4 @@ class HyojoRenderSettings(bpy.types.PropertyGroup):
     samples: bpy.props.IntProperty(name="Samples", default=16, min=1, max=4096)
     movie_path: bpy.props.StringProperty(name="Movie", subtype="FILE_PATH", default="//hyojo_clip.mp4")
     sheet_path: bpy.props.StringProperty(name="Contact Sheet", subtype="FILE_PATH", default="//hyojo_sheet.png")
+    gltf_path: bpy.props.StringProperty(name="glTF", subtype="FILE_PATH", default="//hyojo_face.glb")
