@@ -18,8 +18,14 @@ build: deps
 	  > $(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
 	cmake --build $(BUILD) -j2
 
-# The add-on as an installable zip (Preferences > Add-ons > Install), native module inside.
+# The add-on's packages (docs/addon.md): build/hyojo-VERSION.zip (Blender 3.4-4.1) and the 4.2+
+# extension build/hyojo-VERSION-linux_x64.zip, with a native module that needs only glibc: linked
+# statically (OpenMesh's core and libsvm from Debian's source) beside the development one, then ELF-checked.
 addon: build
+	bin/build-static-libraries $(BUILD)/portable/static
+	cmake -S . -B $(BUILD) -DHYOJO_PORTABLE_STATIC_DIR=$(abspath $(BUILD))/portable/static \
+	  > $(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
+	cmake --build $(BUILD) --target hyojo_native_portable -j2
 	bin/package-addon
 
 # Install and enable that zip in this machine's Blender (user add-ons), for development.
@@ -29,7 +35,7 @@ install-addon: addon
 	  bpy.ops.preferences.addon_enable(module='hyojo'); bpy.ops.wm.save_userpref()"
 
 # Every test; the output ends with pytest's summary line. A failure anywhere fails the run.
-test: build
+test: build addon
 	$(MAKE) --no-print-directory test-blender test-cpp test-pytest
 
 test-cpp:

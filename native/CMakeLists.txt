@@ -22,3 +22,8 @@ if(HYOJO_BUILD_PYTHON)
     OUTPUT_NAME _native
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/addon/hyojo)
 endif()
+
+# The add-on zip's self-contained module, when bin/build-static-libraries' folder is given.
+if(HYOJO_BUILD_PYTHON AND HYOJO_PORTABLE_STATIC_DIR)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/portable_module.cmake)
+endif()
