@@ -146,3 +146,18 @@ def test_cli_exports_a_saved_clip(sample, tmp_path):
     r = subprocess.run([os.path.join(REPO, "bin", "hyojo"), "export", "--blend", blend, "--out", out,
                         "--object", "nobody"], capture_output=True, text=True, timeout=300)
     assert r.returncode == 2 and "no object named nobody" in r.stderr
+
+
+def test_animate_export_writes_the_clip_as_gltf(sample, tmp_path):
+    model, face = sample
+    model_path = str(tmp_path / "face.hyojo")
+    model.save(model_path)
+    out = str(tmp_path / "said.glb")
+    r = subprocess.run([os.path.join(REPO, "bin", "hyojo"), "animate", "--model", model_path, "--face", face,
+                        "--text", "あおい", "--naming", "mmd", "--export", out], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert validate(out)["issues"]["numErrors"] == 0
+    doc, _accessor = read_glb(out)
+    assert doc["meshes"][0]["extras"]["targetNames"] == [key_names("mmd")[e] for e in LEARNT_EXPRESSIONS]
+    assert any(c["target"]["path"] == "weights" for a in doc["animations"] for c in a["channels"])
