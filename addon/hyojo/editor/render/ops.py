@@ -65,9 +65,13 @@ class HYOJO_OT_export_gltf(FaceOperator):
     bl_label = "Export glTF"
 
     def execute(self, context):
+        progress = Progress(context, "Hyojo: glTF export")
         try:
-            result = api.export_gltf(context.scene, context.active_object, context.scene.hyojo_render.gltf_path)
+            result = api.export_gltf(context.scene, context.active_object, context.scene.hyojo_render.gltf_path,
+                                     progress=progress)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
+        finally:
+            progress.end()
         self.report({"INFO"}, "Wrote %s (%d morph targets)" % (result["path"], len(result["targets"])))
         return {"FINISHED"}
