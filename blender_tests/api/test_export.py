@@ -161,3 +161,16 @@ def test_animate_export_writes_the_clip_as_gltf(sample, tmp_path):
     doc, _accessor = read_glb(out)
     assert doc["meshes"][0]["extras"]["targetNames"] == [key_names("mmd")[e] for e in LEARNT_EXPRESSIONS]
     assert any(c["target"]["path"] == "weights" for a in doc["animations"] for c in a["channels"])
+
+
+def test_export_enables_a_disabled_gltf_exporter(sample, tmp_path):
+    import addon_utils
+    from hyojo import api
+    obj = spoken_face(sample, "hyojo")
+    addon_utils.disable("io_scene_gltf2")
+    try:
+        api.export_gltf(bpy.context.scene, obj, str(tmp_path / "face.glb"))
+    finally:
+        enabled = addon_utils.check("io_scene_gltf2")[1]
+        addon_utils.enable("io_scene_gltf2", default_set=False)
+    assert enabled and (tmp_path / "face.glb").stat().st_size > 1000

@@ -7,10 +7,12 @@ import addon_utils
 import bpy
 import numpy as np
 
+from ..core.errors import HyojoError
 from .compat import operator_options
 from .speech_keys import weights_action
 
 BAKED_ACTION = "Hyojo glTF bake"
+EXPORTER = "io_scene_gltf2"
 
 
 def sampled_weights(scene, obj, names, first, last, progress=None):
@@ -48,8 +50,11 @@ def export_glb(scene, obj, path, first, last, progress=None):
     """Writes obj (only) to the GLB `path`: its shape keys as morph targets and their weights on
     frames first..last as one animation (time = frame / fps); `progress(fraction, text)` hears
     about it. Returns the target names."""
-    if not hasattr(bpy.ops.export_scene, "gltf"):
-        addon_utils.enable("io_scene_gltf2", default_set=False)
+    if not addon_utils.check(EXPORTER)[1]:  # bundled with Blender, but an artist may have disabled it
+        addon_utils.enable(EXPORTER, default_set=False)
+        if not addon_utils.check(EXPORTER)[1]:
+            raise HyojoError("Blender's glTF exporter (%s) cannot be enabled; enable it in Preferences > Add-ons"
+                             % EXPORTER)
     key = obj.data.shape_keys
     names = [block.name for block in key.key_blocks[1:]]
     frames, weights = sampled_weights(scene, obj, names, first, last, progress)
