@@ -36,6 +36,7 @@ class ArchiveReader {
   const Record& get(const std::string& name, RecordType type) const;
   std::string text(const std::string& name) const;
   const std::string& what() const { return what_; }
+  const std::map<std::string, Record>& records() const { return records_; }
 
  private:
   std::map<std::string, Record> records_;

@@ -1,6 +1,7 @@
 // A thin, value-type wrapper around libsvm: train, then keep the trained model as plain arrays
 // (so the model file can store it without libsvm's text format) and predict from them.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "hyojo/types.hpp"
@@ -39,6 +40,11 @@ struct SvmModel {
   // Multiclass with probability: P(label) in the order of `labels`.
   Eigen::VectorXd probabilities(const Eigen::Ref<const Eigen::VectorXd>& x) const;
 };
+
+// Checks a model read from outside (a file) before libsvm sees it: kernel, finite numbers, and
+// every array's length against the class and support-vector counts and `dims`. Throws
+// hyojo::Error starting with `what` (the file and field) and naming the part at fault.
+void check_svm(const SvmModel& model, Eigen::Index dims, const std::string& what);
 
 // Trains on the rows of x. Binary problems use labels +1/-1 and come back with labels {+1, -1}
 // so that a positive decision value always means the +1 class. Deterministic.

@@ -122,14 +122,21 @@ ArchiveReader::ArchiveReader(const std::string& data, const char magic[8], uint3
     r.type = static_cast<RecordType>(c.take<uint8_t>());
     if (element_size(r.type) == 0) throw Error(what + ": damaged model file (record '" + name + "' has an unknown type)");
     const uint8_t ndim = c.take<uint8_t>();
+    // The element count is bounded by the payload before anything is allocated: a header that
+    // claims 10^12 elements (or overflows 64 bits) is refused here.
+    const uint64_t limit = length / element_size(r.type);
     uint64_t count = 1;
     for (uint8_t d = 0; d < ndim; ++d) {
       r.shape.push_back(c.take<uint64_t>());
-      count *= r.shape.back();
+      const uint64_t extent = r.shape.back();
+      if (extent != 0 && count > limit / extent)
+        throw Error(what + ": damaged model file (record '" + name + "' claims more elements than the file holds)");
+      count *= extent;
     }
     const uint64_t bytes = c.take<uint64_t>();
     if (bytes != count * element_size(r.type))
       throw Error(what + ": damaged model file (record '" + name + "' has the wrong size)");
+    if (records_.count(name)) throw Error(what + ": damaged model file (record '" + name + "' appears twice)");
     r.bytes = c.take_bytes(bytes);
     records_[name] = std::move(r);
   }

@@ -1,7 +1,11 @@
 // Saving and loading models as named arrays in the archive format (see archive.hpp).
 #include "hyojo/model/model_file.hpp"
 
+#include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <sstream>
 
 #include "hyojo/model/archive.hpp"
@@ -49,30 +53,76 @@ void put_svm(ArchiveWriter& w, const std::string& p, const SvmModel& m) {
 }
 
 // ---- reading ----
+// Every getter checks the record's type, rank and shape (a -1 extent takes any size) and that
+// its numbers are finite, and names the file and field when they are not: a file with a valid
+// checksum can still have been written wrong.
+[[noreturn]] void field_error(const ArchiveReader& r, const std::string& name, const std::string& why) {
+  throw Error(r.what() + ": model field '" + name + "' " + why);
+}
+template <typename Scalar>
+constexpr RecordType record_type() {
+  return std::is_same<Scalar, float>::value ? RecordType::F32
+         : std::is_same<Scalar, double>::value ? RecordType::F64 : RecordType::I32;
+}
+std::string shape_text(const std::vector<uint64_t>& shape) {
+  std::string t;
+  for (uint64_t d : shape) t += (t.empty() ? "" : " x ") + std::to_string(d);
+  return "[" + t + "]";
+}
+template <typename Scalar>
+const Record& get_checked(const ArchiveReader& r, const std::string& name, std::vector<long long> expected) {
+  const Record& rec = r.get(name, record_type<Scalar>());
+  bool ok = rec.shape.size() == expected.size();
+  for (size_t d = 0; ok && d < expected.size(); ++d) {
+    ok = (expected[d] < 0 || rec.shape[d] == static_cast<uint64_t>(expected[d])) &&
+         rec.shape[d] <= static_cast<uint64_t>(std::numeric_limits<int>::max());
+  }
+  if (!ok) {
+    std::string want;
+    for (long long d : expected) want += (want.empty() ? "" : " x ") + (d < 0 ? std::string("n") : std::to_string(d));
+    field_error(r, name, "has shape " + shape_text(rec.shape) + ", expected [" + want + "]");
+  }
+  if (!std::is_integral<Scalar>::value) {
+    const size_t n = rec.bytes.size() / sizeof(Scalar);
+    for (size_t i = 0; i < n; ++i) {
+      Scalar v;
+      std::memcpy(&v, rec.bytes.data() + i * sizeof(Scalar), sizeof(Scalar));
+      if (!std::isfinite(static_cast<double>(v))) field_error(r, name, "holds NaN or infinite numbers");
+    }
+  }
+  return rec;
+}
+// Copies a record's payload; an empty one copies nothing (memcpy from or to null is undefined).
+void copy_payload(void* out, const Record& rec) {
+  if (!rec.bytes.empty()) std::memcpy(out, rec.bytes.data(), rec.bytes.size());
+}
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> get_matrix(const ArchiveReader& r,
-                                                                                  const std::string& name) {
-  const RecordType type = std::is_same<Scalar, float>::value    ? RecordType::F32
-                          : std::is_same<Scalar, double>::value ? RecordType::F64
-                                                                : RecordType::I32;
-  const Record& rec = r.get(name, type);
-  if (rec.shape.size() != 2) throw Error(r.what() + ": model field '" + name + "' is not a matrix");
+                                                                                  const std::string& name,
+                                                                                  long long rows, long long cols) {
+  const Record& rec = get_checked<Scalar>(r, name, {rows, cols});
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(rec.shape[0], rec.shape[1]);
-  std::memcpy(m.data(), rec.bytes.data(), rec.bytes.size());
+  copy_payload(m.data(), rec);
   return m;
 }
 template <typename T>
-std::vector<T> get_vector(const ArchiveReader& r, const std::string& name) {
-  const RecordType type = std::is_same<T, double>::value ? RecordType::F64 : RecordType::I32;
-  const Record& rec = r.get(name, type);
-  std::vector<T> v(rec.bytes.size() / sizeof(T));
-  std::memcpy(v.data(), rec.bytes.data(), rec.bytes.size());
+std::vector<T> get_vector(const ArchiveReader& r, const std::string& name, long long size = -1) {
+  const Record& rec = get_checked<T>(r, name, {size});
+  std::vector<T> v(rec.shape[0]);
+  copy_payload(v.data(), rec);
   return v;
 }
-double get_scalar(const ArchiveReader& r, const std::string& name) {
-  const auto v = get_vector<double>(r, name);
-  if (v.size() != 1) throw Error(r.what() + ": model field '" + name + "' is not a single number");
-  return v[0];
+// A row-vector record (1 x n) as a column vector of n.
+Eigen::VectorXd get_row(const ArchiveReader& r, const std::string& name, long long size) {
+  const RowMatrixXd m = get_matrix<double>(r, name, 1, size);
+  return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
+}
+double get_scalar(const ArchiveReader& r, const std::string& name) { return get_vector<double>(r, name, 1)[0]; }
+int get_int(const ArchiveReader& r, const std::string& name, int lo, int hi) {
+  const int v = get_vector<int>(r, name, 1)[0];
+  if (v < lo || v > hi)
+    field_error(r, name, "is " + std::to_string(v) + ", expected " + std::to_string(lo) + ".." + std::to_string(hi));
+  return v;
 }
 std::vector<std::string> get_names(const ArchiveReader& r, const std::string& name) {
   std::vector<std::string> out;
@@ -80,23 +130,48 @@ std::vector<std::string> get_names(const ArchiveReader& r, const std::string& na
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
 }
-Eigen::VectorXd row_to_vector(const RowMatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); }
-SvmModel get_svm(const ArchiveReader& r, const std::string& p) {
+std::vector<std::string> get_unique_names(const ArchiveReader& r, const std::string& name) {
+  std::vector<std::string> names = get_names(r, name);
+  std::set<std::string> seen;
+  for (const auto& n : names)
+    if (n.empty() || !seen.insert(n).second) field_error(r, name, "has an empty or repeated name");
+  return names;
+}
+SvmModel get_svm(const ArchiveReader& r, const std::string& p, Eigen::Index dims) {
   SvmModel m;
-  m.kernel = static_cast<SvmKernel>(get_vector<int>(r, p + "kernel").at(0));
+  m.kernel = static_cast<SvmKernel>(get_int(r, p + "kernel", 0, 2));
   m.gamma = get_scalar(r, p + "gamma");
   m.labels = get_vector<int>(r, p + "labels");
   m.class_sv_counts = get_vector<int>(r, p + "class_sv_counts");
-  m.support_vectors = get_matrix<double>(r, p + "support_vectors");
-  m.coefficients = get_matrix<double>(r, p + "coefficients");
+  m.support_vectors = get_matrix<double>(r, p + "support_vectors", -1, dims);
+  m.coefficients = get_matrix<double>(r, p + "coefficients", -1, -1);
   m.rho = get_vector<double>(r, p + "rho");
   m.prob_a = get_vector<double>(r, p + "prob_a");
   m.prob_b = get_vector<double>(r, p + "prob_b");
+  check_svm(m, dims, r.what() + ": model field '" + p + "'");
   return m;
 }
+void check_labels(const ArchiveReader& r, const std::string& name, const std::vector<int>& labels,
+                  const std::set<int>& allowed) {
+  for (int label : labels)
+    if (!allowed.count(label)) field_error(r, name, "has the label " + std::to_string(label) + ", which is out of range");
+}
 
-void check(bool ok, const std::string& what, const std::string& field) {
-  if (!ok) throw Error(what + ": model field '" + field + "' is inconsistent with the rest of the file");
+// Polygons: offsets start at 0, grow by at least 3 (a polygon has 3 or more corners), end at the
+// index count; every index names a template vertex.
+void check_faces(const ArchiveReader& r, const std::vector<int>& offsets, const std::vector<int>& indices,
+                 int vertex_count) {
+  if (offsets.empty() || offsets.front() != 0) field_error(r, "template/face_offsets", "must start at 0");
+  for (size_t k = 1; k < offsets.size(); ++k)
+    if (offsets[k] < offsets[k - 1] + 3)
+      field_error(r, "template/face_offsets", "is out of order at polygon " + std::to_string(k - 1));
+  if (offsets.back() != static_cast<int>(indices.size()))
+    field_error(r, "template/face_offsets", "ends at " + std::to_string(offsets.back()) + " but there are " +
+                                                std::to_string(indices.size()) + " face indices");
+  for (int i : indices)
+    if (i < 0 || i >= vertex_count)
+      field_error(r, "template/face_indices", "refers to vertex " + std::to_string(i) + " of " +
+                                                  std::to_string(vertex_count));
 }
 
 }  // namespace
@@ -142,56 +217,66 @@ Model load_model_bytes(const std::string& bytes, const std::string& what) {
   ArchiveReader r(bytes, kMagic, kModelFormatVersion, what);
   if (r.text("kind") != "hyojo-expression-model") throw Error(what + ": not a Hyojo expression model");
   Model m;
-  m.vertex_count = get_vector<int>(r, "vertex_count").at(0);
-  m.expressions = get_names(r, "expressions");
+  // 3V coordinates must fit an int, the index type of the mesh arrays.
+  m.vertex_count = get_int(r, "vertex_count", 1, std::numeric_limits<int>::max() / 3);
+  m.expressions = get_unique_names(r, "expressions");
+  if (m.expressions.empty()) field_error(r, "expressions", "is empty");
+  const long long classes = static_cast<long long>(m.expressions.size());
   m.subjects = get_names(r, "subjects");
-  m.samples_per_expression = get_vector<int>(r, "samples_per_expression");
-  m.method = transfer_method_from_name(r.text("method"));
-  m.pca.mean = get_matrix<float>(r, "pca/mean").row(0).transpose();
-  m.pca.basis = get_matrix<float>(r, "pca/basis");
-  m.pca.variances = row_to_vector(get_matrix<double>(r, "pca/variances"));
+  m.samples_per_expression = get_vector<int>(r, "samples_per_expression", classes);
+  for (int n : m.samples_per_expression)
+    if (n < 0) field_error(r, "samples_per_expression", "has a negative count");
+  try {
+    m.method = transfer_method_from_name(r.text("method"));
+  } catch (const Error& e) {
+    field_error(r, "method", std::string("is wrong: ") + e.what());
+  }
+  const long long dims = 3LL * m.vertex_count;
+  m.pca.mean = get_matrix<float>(r, "pca/mean", 1, dims).row(0).transpose();
+  m.pca.basis = get_matrix<float>(r, "pca/basis", -1, dims);
+  const Eigen::Index k = m.pca.basis.rows();
+  if (k == 0) field_error(r, "pca/basis", "has no components");
+  m.pca.variances = get_row(r, "pca/variances", k);
   m.pca.total_variance = get_scalar(r, "pca/total_variance");
-  const Eigen::Index dims = m.pca.mean.size(), k = m.pca.basis.rows();
-  check(dims == 3 * Eigen::Index(m.vertex_count), what, "pca/mean");
-  check(m.pca.basis.cols() == dims && m.pca.variances.size() == k, what, "pca/basis");
+  if ((m.pca.variances.array() < 0).any() || m.pca.total_variance < 0)
+    field_error(r, "pca/variances", "has a negative variance");
   for (const auto& e : m.expressions) {
     TransferVector t;
     t.method = m.method;
     const std::string p = "transfer/" + e + "/";
-    t.centroid = row_to_vector(get_matrix<double>(r, p + "centroid"));
-    t.direction = row_to_vector(get_matrix<double>(r, p + "direction"));
-    const auto params = get_vector<double>(r, p + "params");
-    check(params.size() == 4 && t.centroid.size() == k && t.direction.size() == k, what, p + "params");
+    t.centroid = get_row(r, p + "centroid", k);
+    t.direction = get_row(r, p + "direction", k);
+    const auto params = get_vector<double>(r, p + "params", 4);
     t.delta = params[0];
     t.C = params[1];
     t.gamma = params[2];
     t.cv_balanced_accuracy = params[3];
-    if (get_vector<int>(r, p + "has_svm").at(0)) {
-      t.svm = get_svm(r, p + "svm/");
-      t.away = row_to_vector(get_matrix<double>(r, p + "away"));
-      check(t.svm.support_vectors.cols() == k && t.svm.coefficients.cols() == t.svm.support_vectors.rows() &&
-                t.away.size() == k,
-            what, p + "svm");
+    if (get_int(r, p + "has_svm", 0, 1)) {
+      t.svm = get_svm(r, p + "svm/", k);
+      check_labels(r, p + "svm/labels", t.svm.labels, {1, -1});
+      t.away = get_row(r, p + "away", k);
     }
     m.transfer.push_back(std::move(t));
   }
-  m.classifier.svm = get_svm(r, "classifier/svm/");
-  const auto cp = get_vector<double>(r, "classifier/params");
-  check(cp.size() == 4 && m.classifier.svm.support_vectors.cols() == k, what, "classifier");
+  m.classifier.svm = get_svm(r, "classifier/svm/", k);
+  const auto cp = get_vector<double>(r, "classifier/params", 4);
   m.classifier.C = cp[0];
   m.classifier.gamma = cp[1];
   m.classifier.cv_accuracy = cp[2];
-  m.classifier.classes = static_cast<int>(cp[3]);
-  const RowMatrixXf template_vertices = get_matrix<float>(r, "template/vertices");
-  check(template_vertices.rows() == m.vertex_count && template_vertices.cols() == 3, what, "template/vertices");
-  m.template_vertices = template_vertices;
+  // The class count is stored as a double: compared before the cast, which is undefined past int.
+  if (cp[3] != double(classes)) field_error(r, "classifier/params", "says " + std::to_string(cp[3]) +
+                                                                       " classes, the model has " + std::to_string(classes));
+  m.classifier.classes = static_cast<int>(classes);
+  std::set<int> class_ids;
+  for (int c = 0; c < classes; ++c) class_ids.insert(c);
+  check_labels(r, "classifier/svm/labels", m.classifier.svm.labels, class_ids);
+  m.template_vertices = get_matrix<float>(r, "template/vertices", m.vertex_count, 3);
   m.face_offsets = get_vector<int>(r, "template/face_offsets");
   m.face_indices = get_vector<int>(r, "template/face_indices");
-  m.landmark_names = get_names(r, "template/landmark_names");
-  m.landmark_positions = get_matrix<float>(r, "template/landmark_positions");
-  check(!m.face_offsets.empty() && m.face_offsets.back() == static_cast<int>(m.face_indices.size()), what,
-        "template/face_offsets");
-  for (int i : m.face_indices) check(i >= 0 && i < m.vertex_count, what, "template/face_indices");
+  check_faces(r, m.face_offsets, m.face_indices, m.vertex_count);
+  m.landmark_names = get_unique_names(r, "template/landmark_names");
+  m.landmark_positions =
+      get_matrix<float>(r, "template/landmark_positions", static_cast<long long>(m.landmark_names.size()), 3);
   return m;
 }
 

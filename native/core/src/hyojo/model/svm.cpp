@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "hyojo/error.hpp"
 
@@ -120,6 +121,43 @@ Eigen::VectorXd SvmModel::probabilities(const Eigen::Ref<const Eigen::VectorXd>&
   Eigen::VectorXd p(labels.size());
   svm_predict_probability(&borrowed.model, row.rows[0], p.data());
   return p;
+}
+
+void check_svm(const SvmModel& m, Eigen::Index dims, const std::string& what) {
+  auto require = [&](bool ok, const std::string& why) {
+    if (!ok) throw Error(what + ": " + why);
+  };
+  require(m.kernel == SvmKernel::Linear || m.kernel == SvmKernel::Rbf, "unknown kernel");
+  require(std::isfinite(m.gamma) && m.gamma >= 0, "gamma is negative or not finite");
+  const size_t classes = m.labels.size();
+  require(classes >= 2, "needs at least 2 class labels, has " + std::to_string(classes));
+  require(std::set<int>(m.labels.begin(), m.labels.end()).size() == classes, "a class label appears twice");
+  require(m.class_sv_counts.size() == classes, "class_sv_counts has " + std::to_string(m.class_sv_counts.size()) +
+                                                   " entries for " + std::to_string(classes) + " classes");
+  long long total = 0;
+  for (int n : m.class_sv_counts) {
+    require(n >= 0, "class_sv_counts has a negative count");
+    total += n;
+  }
+  const Eigen::Index l = m.support_vectors.rows();
+  require(total == l, "class_sv_counts add up to " + std::to_string(total) + " but there are " + std::to_string(l) +
+                          " support vectors");
+  require(m.support_vectors.cols() == dims, "support vectors have " + std::to_string(m.support_vectors.cols()) +
+                                                " values each, expected " + std::to_string(dims));
+  require(m.coefficients.rows() == static_cast<Eigen::Index>(classes - 1) && m.coefficients.cols() == l,
+          "coefficients are " + std::to_string(m.coefficients.rows()) + " x " + std::to_string(m.coefficients.cols()) +
+              ", expected " + std::to_string(classes - 1) + " x " + std::to_string(l));
+  const size_t pairs = classes * (classes - 1) / 2;
+  require(m.rho.size() == pairs, "rho has " + std::to_string(m.rho.size()) + " entries, expected " +
+                                     std::to_string(pairs));
+  require(m.prob_a.size() == m.prob_b.size() && (m.prob_a.empty() || m.prob_a.size() == pairs),
+          "prob_a and prob_b need " + std::to_string(pairs) + " entries each (or none)");
+  auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  require(m.support_vectors.allFinite() && m.coefficients.allFinite() && finite(m.rho) && finite(m.prob_a) &&
+              finite(m.prob_b),
+          "holds NaN or infinite numbers");
 }
 
 SvmModel train_svm(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::vector<int>& y,
