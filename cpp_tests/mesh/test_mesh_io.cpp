@@ -79,3 +79,66 @@ TEST(MeshIo, BadFilesNameThemselves) {
     }
   }
 }
+
+namespace {
+
+std::string write_file(const std::string& name, const std::string& bytes) {
+  const std::string path = temp_path(name);
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The message read_mesh gives for `bytes` written to `name`, or "" when the file was accepted.
+std::string mesh_error(const std::string& name, const std::string& bytes) {
+  const std::string path = write_file(name, bytes);
+  try {
+    read_mesh(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kPlyHead = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+const std::string kPlyBody = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+
+}  // namespace
+
+TEST(MeshIo, DamagedPlyHeadersAreRefusedBeforeOpenMeshSeesThem) {
+  ASSERT_EQ(mesh_error("good.ply", kPlyHead + kPlyBody), "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nend_header\n0 0 0\n", "'property' before any"},
+      {"ply\nformat ascii 1.0\nelement vertex 3x\nproperty float x\nend_header\n", "needs a name and a count"},
+      {"ply\nformat ascii 1.0\nelement vertex\nproperty float x\nend_header\n", "needs a name and a count"},
+      {"ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n", "needs a name and a count"},
+      {"ply\nformat ascii 2.0\nelement vertex 3\nend_header\n", "unknown format"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n", "lacks property 'z'"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", "known type"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n", "no end_header"},
+      {"ply\nformat binary_little_endian 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n"
+       "property float z\nend_header\n\x01\x02",
+       "truncated PLY file"},
+      {"plyx\nformat ascii 1.0\n", "must start with the line 'ply'"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n", "appears twice"},
+      {"ply\nformat ascii 1.0\nbogus line\nend_header\n", "unknown keyword"},
+  };
+  for (const auto& [bytes, expected] : cases) {
+    const std::string message = mesh_error("bad.ply", bytes);
+    EXPECT_NE(message.find(expected), std::string::npos) << bytes << "\n-> " << message;
+    EXPECT_NE(message.find("bad.ply"), std::string::npos) << message;
+  }
+}
+
+TEST(MeshIo, FilesCutShortAreRefusedByTheirCounts) {
+  // An ASCII PLY cut inside its face list: OpenMesh alone would read 2 faces, the second made up.
+  const std::string two_faces = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n";
+  EXPECT_NE(mesh_error("cut_faces.ply", two_faces).find("6 lines, but 5 follow it"), std::string::npos)
+      << mesh_error("cut_faces.ply", two_faces);
+  // An OBJ whose face line cannot be read (an index that is not a number).
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 x\n";
+  const std::string message = mesh_error("bad_face.obj", obj);
+  EXPECT_NE(message.find("bad_face.obj"), std::string::npos) << message;
+}

@@ -4,6 +4,8 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "hyojo/atomic_file.hpp"
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/ply_header.hpp"
 
 namespace hyojo {
 namespace {
@@ -115,12 +118,15 @@ void silence_openmesh() {
 }
 
 // OpenMesh's OBJ parser silently skips a "v" line it cannot read (e.g. "v nan 0 0"), which would
-// shift every later vertex; counting the lines catches that.
-long count_obj_vertex_lines(const std::string& path) {
+// shift every later vertex, and an "f" line it cannot read; counting the lines catches both.
+struct ObjLineCounts {
+  long vertices = 0, faces = 0;
+};
+ObjLineCounts count_obj_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  long count = 0;
-  int column = 0;       // characters seen on the current line
-  bool starts_v = false;  // the line so far is "v"
+  ObjLineCounts counts;
+  int column = 0;     // characters seen on the current line
+  char first = 0;     // the line's first character
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     for (std::streamsize i = 0, n = in.gcount(); i < n; ++i) {
@@ -129,12 +135,61 @@ long count_obj_vertex_lines(const std::string& path) {
         column = 0;
         continue;
       }
-      if (column == 0) starts_v = c == 'v';
-      else if (column == 1 && starts_v && (c == ' ' || c == '\t')) ++count;
+      if (column == 0) first = c;
+      else if (column == 1 && (c == ' ' || c == '\t')) {
+        if (first == 'v') ++counts.vertices;
+        else if (first == 'f') ++counts.faces;
+      }
       ++column;
     }
   }
-  return count;
+  return counts;
+}
+
+// Lines holding anything but white space from `offset` on.
+long long count_text_lines(std::ifstream& in, uint64_t offset) {
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  long long lines = 0;
+  bool blank = true;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0, n = in.gcount(); i < n; ++i) {
+      const unsigned char c = static_cast<unsigned char>(buffer[i]);
+      if (c == '\n') {
+        lines += blank ? 0 : 1;
+        blank = true;
+      } else if (!std::isspace(c)) {
+        blank = false;
+      }
+    }
+  }
+  return lines + (blank ? 0 : 1);
+}
+
+// The header checked before OpenMesh parses the file (ply_header.hpp). An ASCII body must hold a
+// line per declared row: OpenMesh's reader repeats the last values it read past the end of a
+// cut file, so its counts alone would match.
+PlyHeader check_ply_file(const std::string& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(std::min<uint64_t>(size, 1 << 16), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const PlyHeader header = check_ply_header(head, size, path);
+  if (header.format == "ascii") {
+    const long long lines = count_text_lines(in, header.header_bytes);
+    if (lines < header.rows)
+      throw Error(path + ": truncated PLY file (the header declares " + std::to_string(header.vertices) +
+                  " vertices and " + std::to_string(header.faces) + " faces, " + std::to_string(header.rows) +
+                  " lines, but " + std::to_string(lines) + " follow it)");
+  }
+  return header;
+}
+
+void check_count(long long read, long long declared, const char* what, const std::string& path) {
+  if (read != declared)
+    throw Error(path + ": " + std::to_string(declared) + " " + what + " in the file but " + std::to_string(read) +
+                " could be read: the file is truncated or damaged");
 }
 
 }  // namespace
@@ -153,7 +208,10 @@ Mesh read_mesh(const std::string& path) {
     throw Error(path + ": unsupported file type '" + ext + "' (use .obj or .ply)");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": file not found");
-  if (std::filesystem::file_size(path, ec) == 0) throw Error(path + ": file is empty");
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) throw Error(path + ": file is empty");
+  PlyHeader ply;
+  if (ext == ".ply") ply = check_ply_file(path, size);
 
   FlatImporter importer;
   OM::IO::Options options = OM::IO::Options::VertexColor;
@@ -168,10 +226,14 @@ Mesh read_mesh(const std::string& path) {
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");
   if (ext == ".obj") {
-    const long lines = count_obj_vertex_lines(path);
-    if (lines != n)
-      throw Error(path + ": " + std::to_string(lines) + " vertex lines but only " + std::to_string(n) +
+    const ObjLineCounts lines = count_obj_lines(path);
+    if (lines.vertices != n)
+      throw Error(path + ": " + std::to_string(lines.vertices) + " vertex lines but only " + std::to_string(n) +
                   " could be read: a coordinate is NaN, infinite or not a number");
+    check_count(static_cast<long long>(importer.n_faces()), lines.faces, "face lines", path);
+  } else {
+    check_count(n, ply.vertices, "vertices", path);
+    check_count(static_cast<long long>(importer.n_faces()), ply.faces, "faces", path);
   }
 
   Mesh mesh;
