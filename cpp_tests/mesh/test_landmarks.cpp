@@ -51,3 +51,57 @@ TEST(Landmarks, BadFilesNameTheProblem) {
   // No units and no pupils: the units cannot be detected.
   EXPECT_THROW(read_landmarks(write_temp("lm_nopupil.csv", "a,0,0,0\n")), Error);
 }
+
+namespace {
+
+std::string landmark_error(const std::string& name, const std::string& text) {
+  try {
+    read_landmarks(write_temp(name, text));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Landmarks, DeeplyNestedJsonIsAnErrorNotAStackOverflow) {
+  const std::string deep = "{\"extra\": " + std::string(100000, '[') + std::string(100000, ']') +
+                           ", \"points\": {\"pupil_right\": [-3, 0, 0], \"pupil_left\": [3, 0, 0]}}";
+  EXPECT_NE(landmark_error("lm_deep.json", deep).find("nested deeper"), std::string::npos);
+}
+
+TEST(Landmarks, AKeyTwiceIsAnError) {
+  const std::string twice = "{\"points\": {\"pupil_right\": [-3, 0, 0]}, \"points\": {\"pupil_left\": [3, 0, 0]}}";
+  EXPECT_NE(landmark_error("lm_twice.json", twice).find("\"points\" appears twice"), std::string::npos)
+      << landmark_error("lm_twice.json", twice);
+  const std::string units = "{\"units\": \"cm\", \"units\": \"mm\", \"points\": {\"a\": [0, 0, 0]}}";
+  EXPECT_NE(landmark_error("lm_units.json", units).find("\"units\" appears twice"), std::string::npos);
+}
+
+TEST(Landmarks, CutUnicodeEscapeIsAnError) {
+  EXPECT_NE(landmark_error("lm_escape.json", "{\"points\": {\"a\\u12").find("escape"), std::string::npos);
+}
+
+TEST(Landmarks, LongPpAttributeReadsWithoutRecursion) {
+  // A 30 KB attribute value, then a real point list: read in linear time.
+  const std::string pp = "<PickedPoints><point name=\"pupil_right\" comment=\"" + std::string(30000, 'x') +
+                         "\" x=\"-3\" y=\"0\" z=\"0\"/><point name=\"pupil_left\" x=\"3\" y=\"0\" z=\"0\"/>"
+                         "</PickedPoints>";
+  const Landmarks lm = read_landmarks(write_temp("lm_long.pp", pp));
+  EXPECT_EQ(lm.size(), 2);
+  EXPECT_EQ(lm.units, "cm");
+  const std::string unclosed = "<PickedPoints><point name=\"a\" x=\"1\" y=\"2\" z=\"3\"";
+  EXPECT_NE(landmark_error("lm_unclosed.pp", unclosed).find("not closed"), std::string::npos);
+  EXPECT_NE(landmark_error("lm_pointer.pp", "<pointer x=\"1\" y=\"1\" z=\"1\"/>").find("no <point>"), std::string::npos);
+}
+
+TEST(Landmarks, DeclaredUnitsMustFitThePupilDistance) {
+  // Declared mm, written in cm: every distance would be reported ten times too small.
+  const std::string cm_as_mm = "{\"units\": \"mm\", \"points\": {\"pupil_right\": [-3.1, 0, 0], \"pupil_left\": [3.1, 0, 0]}}";
+  const std::string message = landmark_error("lm_cm_as_mm.json", cm_as_mm);
+  EXPECT_NE(message.find("declares units 'mm'"), std::string::npos) << message;
+  EXPECT_NE(message.find("which is cm"), std::string::npos) << message;
+  const std::string mm_as_cm = "pupil_right,-31,0,0\npupil_left,31,0,0\n";
+  EXPECT_EQ(landmark_error("lm_mm_detected.csv", mm_as_cm), "");  // undeclared: detected as mm
+}

@@ -5,8 +5,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
-#include <regex>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -88,7 +89,11 @@ class JsonReader {
           case 'r': r += '\r'; break;
           case 'b': r += '\b'; break;
           case 'f': r += '\f'; break;
-          case 'u': p_ += 4; r += '?'; break;  // names are ASCII; keep going on anything else
+          case 'u':  // names are ASCII; keep going on anything else
+            if (s_.size() - p_ < 4) fail("unterminated \\u escape");
+            p_ += 4;
+            r += '?';
+            break;
           default: r += e;
         }
       } else {
@@ -107,16 +112,23 @@ class JsonReader {
     return v;
   }
   // Reads `{ "key": value, ... }`, calling read_value(key) with the position at each value.
+  // A key twice is an error: which of the two was meant cannot be known.
   template <class ReadValue>
   void object_members(ReadValue read_value) {
     expect('{');
+    std::set<std::string> keys;
     bool first = true;
     while (true) {
       ws();
       if (peek() == '}') { ++p_; break; }
       if (!first) { expect(','); ws(); }
       first = false;
+      const size_t key_at = p_;
       const std::string key = string();
+      if (!keys.insert(key).second) {
+        p_ = key_at;
+        fail("the key \"" + key + "\" appears twice");
+      }
       ws();
       expect(':');
       ws();
@@ -141,11 +153,15 @@ class JsonReader {
     out.points.resize(static_cast<Eigen::Index>(out.names.size()), 3);
     for (size_t i = 0; i < xyz.size(); ++i) out.points.data()[i] = xyz[i];
   }
-  void skip_value() {
+  // Values we do not need are skipped to a bounded depth, so a file of nested brackets cannot
+  // overflow the stack.
+  static constexpr int kMaxDepth = 64;
+  void skip_value(int depth = 0) {
     ws();
     const char c = peek();
     if (c == '"') { string(); return; }
     if (c == '{' || c == '[') {
+      if (depth >= kMaxDepth) fail("values nested deeper than " + std::to_string(kMaxDepth) + " levels");
       const char close = c == '{' ? '}' : ']';
       ++p_;
       bool first = true;
@@ -155,7 +171,7 @@ class JsonReader {
         if (!first) { expect(','); ws(); }
         first = false;
         if (close == '}') { string(); ws(); expect(':'); }
-        skip_value();
+        skip_value(depth + 1);
       }
     }
     if (s_.compare(p_, 4, "true") == 0 || s_.compare(p_, 4, "null") == 0) { p_ += 4; return; }
@@ -168,12 +184,28 @@ class JsonReader {
   size_t p_ = 0;
 };
 
+// An adult's pupils are about 6 cm apart: 3-15 reads as cm, 30-150 as mm, anything else as neither ("").
+std::string units_of_pupil_distance(double d) {
+  if (d >= 3.0 && d <= 15.0) return "cm";
+  if (d >= 30.0 && d <= 150.0) return "mm";
+  return "";
+}
+
 void finish(Landmarks& lm, const std::string& what) {
   validate_landmarks(lm, what);
   if (lm.units_declared) {
     lm.units = lower(lm.units);
     if (lm.units != "cm" && lm.units != "mm")
       throw Error(what + ": units '" + lm.units + "' are not supported (use \"cm\" or \"mm\")");
+    // Declared units must agree with the face's size where the pupils tell it: a file that says
+    // mm but holds cm would make every later distance ten times off.
+    if (lm.find("pupil_right") >= 0 && lm.find("pupil_left") >= 0) {
+      const double d = (lm.point("pupil_left", what) - lm.point("pupil_right", what)).norm();
+      const std::string sized = units_of_pupil_distance(d);
+      if (!sized.empty() && sized != lm.units)
+        throw Error(what + ": declares units '" + lm.units + "' but its pupils are " + std::to_string(d) +
+                    " apart, which is " + sized + "; fix \"units\" or the coordinates");
+    }
   } else {
     lm.units = detect_units(lm, what);
   }
@@ -189,36 +221,74 @@ Landmarks parse_landmarks_json(const std::string& text, const std::string& what)
   return lm;
 }
 
+namespace {
+
+// MeshLab's picked-points XML, read by a scanner that looks at each character a bounded number
+// of times (std::regex recurses once per character and overflows the stack on a long attribute).
+struct PpPoint {
+  std::map<std::string, std::string> attributes;  // lower-case names
+};
+
+bool starts_tag(const std::string& text, size_t at, const char* tag) {
+  const size_t n = std::strlen(tag);
+  if (text.size() - at < n + 1) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::tolower(static_cast<unsigned char>(text[at + i])) != tag[i]) return false;
+  const char after = text[at + n];
+  return std::isspace(static_cast<unsigned char>(after)) || after == '>' || after == '/';
+}
+
+// Attributes name="value" between `begin` and `end` (the tag's '>'); other text is skipped.
+std::map<std::string, std::string> pp_attributes(const std::string& text, size_t begin, size_t end) {
+  std::map<std::string, std::string> out;
+  size_t p = begin;
+  auto is_name = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  while (p < end) {
+    if (!is_name(text[p])) { ++p; continue; }
+    const size_t name_begin = p;
+    while (p < end && is_name(text[p])) ++p;
+    const std::string name = lower(text.substr(name_begin, p - name_begin));
+    while (p < end && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+    if (p >= end || text[p] != '=') continue;
+    ++p;
+    while (p < end && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+    if (p >= end || text[p] != '"') continue;
+    const size_t close = static_cast<size_t>(std::find(text.begin() + p + 1, text.begin() + end, '"') - text.begin());
+    if (close >= end) break;
+    out[name] = text.substr(p + 1, close - p - 1);
+    p = close + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
 Landmarks parse_landmarks_pp(const std::string& text, const std::string& what) {
   Landmarks lm;
   std::vector<float> xyz;
-  static const std::regex point_tag(R"(<\s*point\b([^>]*)>)", std::regex::icase);
-  static const std::regex attribute(R"(([A-Za-z_]+)\s*=\s*"([^"]*)\")");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), point_tag); it != std::sregex_iterator(); ++it) {
-    const std::string attrs = (*it)[1];
-    std::string name, active = "1";
+  for (size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    size_t tag = at + 1;
+    while (tag < text.size() && std::isspace(static_cast<unsigned char>(text[tag]))) ++tag;
+    if (!starts_tag(text, tag, "point")) continue;
+    const size_t close = text.find('>', tag);
+    if (close == std::string::npos) throw Error(what + ": a <point> tag is not closed");
+    const auto attrs = pp_attributes(text, tag + 5, close);
+    auto get = [&](const char* key) { const auto it = attrs.find(key); return it == attrs.end() ? nullptr : &it->second; };
+    const std::string name = get("name") ? *get("name") : std::string();
     double v[3];
-    bool have[3] = {false, false, false};
-    for (auto a = std::sregex_iterator(attrs.begin(), attrs.end(), attribute); a != std::sregex_iterator(); ++a) {
-      const std::string key = lower((*a)[1]);
-      const std::string value = (*a)[2];
-      const int k = key == "x" ? 0 : key == "y" ? 1 : key == "z" ? 2 : -1;
-      if (k >= 0) {
-        char* end = nullptr;
-        v[k] = std::strtod(value.c_str(), &end);
-        if (end == value.c_str()) throw Error(what + ": point '" + name + "' has a non-numeric " + key);
-        have[k] = true;
-      } else if (key == "name") {
-        name = value;
-      } else if (key == "active") {
-        active = value;
-      }
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const std::string* value = get(axes[k]);
+      if (!value)
+        throw Error(what + ": a <point> (" + (name.empty() ? std::string("unnamed") : name) + ") lacks x, y or z");
+      char* end = nullptr;
+      v[k] = std::strtod(value->c_str(), &end);
+      if (end == value->c_str()) throw Error(what + ": point '" + name + "' has a non-numeric " + axes[k]);
     }
-    if (!have[0] || !have[1] || !have[2])
-      throw Error(what + ": a <point> (" + (name.empty() ? std::string("unnamed") : name) + ") lacks x, y or z");
-    if (active == "0") continue;  // MeshLab keeps unticked points in the file
+    if (get("active") && *get("active") == "0") continue;  // MeshLab keeps unticked points in the file
     lm.names.push_back(name);
     for (double c : v) xyz.push_back(static_cast<float>(c));
+    at = close;
   }
   if (lm.names.empty()) throw Error(what + ": no <point> elements in the picked-points file");
   lm.points.resize(lm.size(), 3);
@@ -283,8 +353,8 @@ std::string detect_units(const Landmarks& lm, const std::string& what) {
   const Eigen::Vector3d r = lm.point("pupil_right", what + " (needed to detect units)");
   const Eigen::Vector3d l = lm.point("pupil_left", what + " (needed to detect units)");
   const double d = (l - r).norm();
-  if (d >= 3.0 && d <= 15.0) return "cm";
-  if (d >= 30.0 && d <= 150.0) return "mm";
+  const std::string units = units_of_pupil_distance(d);
+  if (!units.empty()) return units;
   throw Error(what + ": inter-pupil distance " + std::to_string(d) +
               " fits neither cm (about 6) nor mm (about 60); declare the units");
 }
