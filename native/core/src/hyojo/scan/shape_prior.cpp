@@ -125,8 +125,8 @@ void add_landmark_equations(PriorEquations& e, const ShapePrior& prior, const Li
 
 // The prior's shape for the current weights, posed.
 RowMatrixXd posed_shape(const ShapePrior& prior, const ShapePriorFit& fit) {
-  const Eigen::VectorXd flat =
-      prior.mean.reshaped<Eigen::RowMajor>().transpose() + prior.modes.transpose() * fit.weights;
+  // reshaped() is already a column (x0 y0 z0 x1 ...); a transpose here would add a row to a column.
+  const Eigen::VectorXd flat = prior.mean.reshaped<Eigen::RowMajor>() + prior.modes.transpose() * fit.weights;
   return fit.pose.apply_rows(Eigen::Map<const RowMatrixXd>(flat.data(), prior.mean.rows(), 3));
 }
 
