@@ -219,3 +219,18 @@ TEST(RegisterScan, AFittedPriorIsNotWarpedByLandmarkNoise) {
   const double noisy_error = (noisy.vertices_scan - truth).rowwise().norm().mean();
   EXPECT_LT(kept_error, 0.6 * noisy_error) << kept_error << " " << noisy_error;  // measured 0.05 / 0.12 cm
 }
+
+TEST(RegisterScan, AScanWithNothingNearTheTemplateIsAFailureWithItsNumbers) {
+  // The scan's surface lies a metre from where its landmarks put the template: nothing matches.
+  const Mesh tmpl = sphere(8, 16);
+  const Landmarks lm = face_landmarks();
+  Mesh far = tmpl;
+  far.vertices.col(0).array() += 100.f;
+  try {
+    register_scan(tmpl, lm, far, lm);
+    FAIL() << "a registration with nothing matched was returned";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("registration failed: 100.0% of the template found no scan surface"),
+              std::string::npos) << e.what();
+  }
+}

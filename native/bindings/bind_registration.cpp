@@ -149,6 +149,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("ignore_landmarks", &RegistrationOptions::ignore_landmarks)
       .def_readwrite("data_vertex_count", &RegistrationOptions::data_vertex_count)
       .def_readwrite("threads", &RegistrationOptions::threads)
+      .def_readwrite("max_unmatched_fraction", &RegistrationOptions::max_unmatched_fraction)
       .def_readwrite("align_initial", &RegistrationOptions::align_initial)
       .def_readwrite("track_decay_hops", &RegistrationOptions::track_decay_hops)
       .def_readwrite("track_landmark_noise_mm", &RegistrationOptions::track_landmark_noise_mm)

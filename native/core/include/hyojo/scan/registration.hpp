@@ -28,6 +28,10 @@ struct RegistrationOptions {
   // Threads for this registration (0: OpenMP's default, every core). A database registered several
   // scans at a time gives each its share, since the factorisation runs on one core anyway.
   int threads = 0;
+  // A result whose share of template vertices that found no scan surface within the ICP's reach
+  // is above this is a failed registration (wrong landmarks or units, another face): an error
+  // with the numbers instead of a mesh that floats away from the scan.
+  double max_unmatched_fraction = 0.9;
   // Optional start shape (template topology, one row per template vertex) in the scan's normalised
   // frame and the scan's units, e.g. `vertices_normalized` of the same subject's registered neutral.
   // It replaces the landmark-aligned template as the shape that is warped and deformed (the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <omp.h>
@@ -193,6 +194,17 @@ RegistrationReport measure(const NicpResult& nr, const RowMatrixXd& scan_landmar
   return rep;
 }
 
+void check_matched(const RegistrationReport& rep, const RegistrationOptions& opt) {
+  if (rep.matched_count == 0 || rep.unmatched_fraction > opt.max_unmatched_fraction) {
+    char numbers[200];
+    std::snprintf(numbers, sizeof numbers, "%.1f%% of the template found no scan surface (at most %.1f%% may), "
+                  "mean distance %.2f mm, landmarks %.2f mm", 100 * rep.unmatched_fraction,
+                  100 * opt.max_unmatched_fraction, rep.mean_distance_mm, rep.landmark_mean_mm);
+    throw Error(std::string("registration failed: ") + numbers +
+                "; check that the landmarks belong to this scan and their units");
+  }
+}
+
 }  // namespace
 
 RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const Mesh& smesh, const Landmarks& slm,
@@ -228,6 +240,7 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   res.initial_alignment = start.alignment;
   res.initial_alignment.t /= s.frame.work_per_normalized;  // work frame -> the scan's normalised units
   res.report = measure(nr, s.landmarks.on_scan);
+  check_matched(res.report, opt);
   res.report.template_units = s.frame.template_units;
   res.report.scan_units = s.frame.scan_units;
   res.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
