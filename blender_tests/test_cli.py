@@ -49,6 +49,6 @@ def test_cli_round_trip(tmp_path, mesh_db_dir):
 def test_cli_errors_are_one_line(tmp_path):
     r = run("generate", "--model", str(tmp_path / "none.hyojo"), "--face", "x.obj", "--expression", "a",
             "--out", str(tmp_path / "o.obj"))
-    assert r.returncode == 2
+    assert r.returncode == 1  # a file it names is wrong: exit 1 (usage errors are 2)
     assert r.stderr.strip().count("\n") == 0 and "none.hyojo" in r.stderr
     assert not (tmp_path / "o.obj").exists()

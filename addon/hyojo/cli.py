@@ -1,11 +1,12 @@
-"""bin/hyojo: the command line. Errors are one line on stderr and exit code 2; progress on stderr."""
-import argparse
+"""bin/hyojo: the command line. Errors are one line on stderr (exit code 2 for a wrong command line, 1 for
+a wrong file or value); progress on stderr."""
 import json
 import os
 import sys
 
 import numpy as np
 
+from .cli_types import DATA_EXIT, USAGE_EXIT, OneLineParser, UsageError, number, output_folder, resolution
 from .core.errors import HyojoError
 from .core.progress import ProgressLine
 
@@ -22,14 +23,14 @@ def _write_json(data, out=None):
 def cmd_build_model(args):
     from .core.model.model import build_model, build_model_from_folder
     if os.path.abspath(args.out) == os.path.abspath(args.db):
-        raise HyojoError("--out must be a file, not the database folder")
+        raise UsageError("--out must be a file, not the database folder")
     progress = None if args.quiet else ProgressLine("build-model")
     options = dict(method=args.method, components=args.components, variance=args.variance, C=args.C,
                    gamma=args.gamma, delta=args.delta)
     _check_prior_arguments(args)
     if args.template or args.template_landmarks:
         if not (args.template and args.template_landmarks):
-            raise HyojoError("--template and --template-landmarks go together")
+            raise UsageError("--template and --template-landmarks go together")
         from .core.scan.registration import register_database
         db, reports, failures = register_database(args.db, args.template, args.template_landmarks,
                                                   progress=None if args.quiet else ProgressLine("build-model: registering"),
@@ -45,7 +46,7 @@ def cmd_build_model(args):
         model = build_model(db, progress=progress, **options)
     else:
         if args.shape_prior or args.blendshapes or args.jobs:
-            raise HyojoError("--%s is for registering raw scans: it needs --template and --template-landmarks"
+            raise UsageError("--%s is for registering raw scans: it needs --template and --template-landmarks"
                              % ("shape-prior" if args.shape_prior else "blendshapes" if args.blendshapes else "jobs"))
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
@@ -73,7 +74,7 @@ def cmd_register(args):
     blendshapes = None
     if args.blendshapes:
         if not args.neutral_scan:
-            raise HyojoError("--blendshapes is fitted while tracking: it needs --neutral-scan")
+            raise UsageError("--blendshapes is fitted while tracking: it needs --neutral-scan")
         from .core.scan.shape_prior import read_blendshapes
         blendshapes = read_blendshapes(args.blendshapes, template.vertex_count, template_landmarks[2])
     if args.neutral_scan:
@@ -83,7 +84,7 @@ def cmd_register(args):
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_in_neutral_frame"]
     else:
         if args.neutral_landmarks:
-            raise HyojoError("--neutral-landmarks goes with --neutral-scan")
+            raise UsageError("--neutral-landmarks goes with --neutral-scan")
         result = register_files(template, template_landmarks, args.scan, args.landmarks,
                                 progress=ProgressLine("register"), shape_prior=prior)
         vertices = result["vertices"] if args.frame == "scan" else result["vertices_normalized"]
@@ -116,13 +117,20 @@ def _write_face(model, face_mesh, vertices, path):
     write_mesh(path, vertices, offsets, indices, face_mesh.colors)
 
 
+# Frames of one generated sequence: each is a whole mesh in memory and on disk.
+MAX_GENERATED_FRAMES = 10000
+
+
 def cmd_generate(args):
     from .core.model.model import Model
+    if args.frames and not args.out_dir:
+        raise UsageError("--frames needs --out-dir for the per-frame meshes")
+    if not args.out and not args.frames:
+        raise UsageError("give --out OUT.obj, or --frames F with --out-dir DIR")
+    output_folder(args.out_dir, "--out-dir")
     model = Model.load(args.model)
     face = _load_face(model, args.face)
     if args.frames:
-        if not args.out_dir:
-            raise HyojoError("--frames needs --out-dir for the per-frame meshes")
         frames = model.sequence(face.vertices, args.expression, args.strength, args.frames, args.easing, args.a)
         os.makedirs(args.out_dir, exist_ok=True)
         progress = ProgressLine("generate")
@@ -134,8 +142,6 @@ def cmd_generate(args):
     if args.out:
         _write_face(model, face, model.generate(face.vertices, args.expression, args.strength), args.out)
         sys.stderr.write("generate: wrote %s\n" % args.out)
-    if not args.out and not args.frames:
-        raise HyojoError("give --out OUT.obj, or --frames F with --out-dir DIR")
 
 
 def cmd_classify(args):
@@ -164,7 +170,7 @@ def cmd_sample_db(args):
 def cmd_animate(args):
     sources = [x for x in (args.text, args.script, args.voicevox, args.lab) if x]
     if len(sources) != 1:
-        raise HyojoError("give exactly one of --text, --script, --voicevox, --lab")
+        raise UsageError("give exactly one of --text, --script, --voicevox, --lab")
     if args.each_line:
         return _animate_each_line(args)
     _animate_one(args)
@@ -176,7 +182,8 @@ def _animate_each_line(args):
     import tempfile
     from .core.speech.script import read_script
     if not args.script or not args.out_dir:
-        raise HyojoError("--each-line needs --script and --out-dir")
+        raise UsageError("--each-line needs --script and --out-dir")
+    output_folder(args.out_dir, "--out-dir")
     lines = read_script(args.script)
     os.makedirs(args.out_dir, exist_ok=True)
     progress = ProgressLine("animate")
@@ -214,9 +221,9 @@ def _animate_one(args, quiet=False):
     import subprocess
     import tempfile
     if not (args.out or args.render or args.contact_sheet):
-        raise HyojoError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
+        raise UsageError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
     if args.render and not args.render.lower().endswith(".mp4"):
-        raise HyojoError("%s: --render writes MP4 files; name it .mp4" % args.render)
+        raise UsageError("%s: --render writes MP4 files; name it .mp4" % args.render)
     for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
         if path and not os.path.exists(path):
             raise HyojoError("%s: file not found" % path)
@@ -259,11 +266,14 @@ def cmd_evaluate(args):
     methods = [m for m in args.methods.split(",") if m]
     for m in methods:
         if m not in METHODS:
-            raise HyojoError("--methods: unknown method %r (use %s)" % (m, ", ".join(METHODS)))
+            raise UsageError("--methods: unknown method %r (use %s)" % (m, ", ".join(METHODS)))
     try:
         strengths = [float(q) for q in args.strengths.split(",") if q]
     except ValueError:
-        raise HyojoError("--strengths must be numbers separated by commas, got %r" % args.strengths) from None
+        strengths = [float("nan")]
+    if not strengths or not all(np.isfinite(strengths)):
+        raise UsageError("--strengths must be finite numbers separated by commas, got %r" % args.strengths)
+    output_folder(args.out_dir, "--out-dir")
     db = load_database(args.db, progress=ProgressLine("evaluate: reading"))
     report = evaluate(db, methods=methods, strengths=strengths, words=not args.no_words,
                       progress=ProgressLine("evaluate"), max_subjects=args.max_subjects)
@@ -274,15 +284,15 @@ def cmd_evaluate(args):
 def _check_prior_arguments(args):
     for flag in ("shape_prior_modes", "shape_prior_weight"):
         if getattr(args, flag) is not None and not args.shape_prior:
-            raise HyojoError("--%s goes with --shape-prior" % flag.replace("_", "-"))
+            raise UsageError("--%s goes with --shape-prior" % flag.replace("_", "-"))
 
 
 def _add_prior_arguments(parser):
     parser.add_argument("--shape-prior", metavar="PRIOR.npz",
                         help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
                              "before the ICP: less sliding on the neck, cheeks and forehead")
-    parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
-    parser.add_argument("--shape-prior-weight", type=float, metavar="W",
+    parser.add_argument("--shape-prior-modes", type=number(int, minimum=1), metavar="K", help="use the prior's first K modes (default all)")
+    parser.add_argument("--shape-prior-weight", type=number(above=0), metavar="W",
                         help="how tightly the prior's weights are held to their spread (default 1; lower, e.g. 0.1, "
                              "lets a model that spans your subjects follow the scan more closely)")
     parser.add_argument("--blendshapes", metavar="SHAPES.npz",
@@ -292,7 +302,7 @@ def _add_prior_arguments(parser):
 
 def make_parser():
     from .core.model.model import DEFAULT_VARIANCE, METHODS
-    p = argparse.ArgumentParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
+    p = OneLineParser(prog="hyojo", description="Hyojo: expression models from 3D face databases.")
     sub = p.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build-model", help="build a model from a database folder")
@@ -301,17 +311,17 @@ def make_parser():
     b.add_argument("--method", choices=METHODS, default="rbf",
                    help="transfer vectors: SVM with RBF kernel (default), linear SVM, or Fisher LDA")
     k = b.add_mutually_exclusive_group()
-    k.add_argument("--components", type=int, default=0, help="number of PCA components")
-    k.add_argument("--variance", type=float, default=DEFAULT_VARIANCE,
+    k.add_argument("--components", type=number(int, minimum=0), default=0, help="number of PCA components")
+    k.add_argument("--variance", type=number(above=0, maximum=1), default=DEFAULT_VARIANCE,
                    help="choose components to explain this share of variance (default %g)" % DEFAULT_VARIANCE)
-    b.add_argument("--C", type=float, default=0.0, help="SVM C (default: cross-validated)")
-    b.add_argument("--gamma", type=float, default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
-    b.add_argument("--delta", type=float, default=0.0,
+    b.add_argument("--C", type=number(minimum=0), default=0.0, help="SVM C (default: cross-validated)")
+    b.add_argument("--gamma", type=number(minimum=0), default=0.0, help="RBF gamma x K*variance (default: cross-validated)")
+    b.add_argument("--delta", type=number(minimum=0), default=0.0,
                    help="step length of one unit of strength in PCA units (default: each class's spread)")
     b.add_argument("--template", help="register raw scans onto this template mesh first")
     b.add_argument("--template-landmarks", help="the template's landmarks")
     b.add_argument("--skip-failed", action="store_true", help="build from the scans that registered")
-    b.add_argument("--jobs", type=int, metavar="N",
+    b.add_argument("--jobs", type=number(int, minimum=1), metavar="N",
                    help="register N subjects at a time (default: one per core; each scan gets its share)")
     _add_prior_arguments(b)
     b.add_argument("--quiet", action="store_true", help="no progress lines")
@@ -321,10 +331,10 @@ def make_parser():
     g.add_argument("--model", required=True)
     g.add_argument("--face", required=True, help="neutral face (OBJ/PLY, template topology)")
     g.add_argument("--expression", required=True, help="a, i, u, e, o, smile_closed, smile_open")
-    g.add_argument("--strength", type=float, default=1.0, help="q: 0 = the class mean, 1 = one step of delta further")
-    g.add_argument("--frames", type=int, default=0, help="write frames 0..F of neutral -> expression")
+    g.add_argument("--strength", type=number(), default=1.0, help="q: 0 = the class mean, 1 = one step of delta further")
+    g.add_argument("--frames", type=number(int, minimum=0, maximum=MAX_GENERATED_FRAMES), default=0, help="write frames 0..F of neutral -> expression")
     g.add_argument("--easing", choices=("sigmoid", "linear"), default="sigmoid")
-    g.add_argument("--a", type=float, default=None, help="sigmoid coefficient (paper eq. 4; default 10)")
+    g.add_argument("--a", type=number(above=0), default=None, help="sigmoid coefficient (paper eq. 4; default 10)")
     g.add_argument("--out-dir", help="folder for the per-frame meshes")
     g.add_argument("--out", help="mesh of the final expression (OBJ or PLY)")
     g.set_defaults(run=cmd_generate)
@@ -357,9 +367,9 @@ def make_parser():
 
     sd = sub.add_parser("sample-db", help="write the built-in procedural sample database")
     sd.add_argument("--out", required=True)
-    sd.add_argument("--subjects", type=int, default=8)
-    sd.add_argument("--seed", type=int, default=0)
-    sd.add_argument("--new-faces", type=int, default=1, help="neutral faces not in the database (default 1)")
+    sd.add_argument("--subjects", type=number(int, minimum=2, maximum=1000), default=8)
+    sd.add_argument("--seed", type=number(int, minimum=0), default=0)
+    sd.add_argument("--new-faces", type=number(int, minimum=0, maximum=1000), default=1, help="neutral faces not in the database (default 1)")
     sd.set_defaults(run=cmd_sample_db)
 
     an = sub.add_parser("animate", help="animate a face in headless Blender: keys, speech, .blend, clip")
@@ -374,16 +384,16 @@ def make_parser():
     an.add_argument("--out", help="write the scene as a .blend")
     an.add_argument("--render", help="render an MP4 (H.264) clip")
     an.add_argument("--contact-sheet", help="render a PNG with one tile per mouth target")
-    an.add_argument("--rate", type=float, help="morae per second (default 6.5)")
-    an.add_argument("--a", type=float, help="sigmoid coefficient (default 10)")
-    an.add_argument("--smile", type=float, default=0.0)
+    an.add_argument("--rate", type=number(above=0, maximum=100), help="morae per second (default 6.5)")
+    an.add_argument("--a", type=number(above=0), help="sigmoid coefficient (default 10)")
+    an.add_argument("--smile", type=number(minimum=0, maximum=1), default=0.0)
     an.add_argument("--naming", choices=("hyojo", "vrm", "mmd"), default="hyojo")
-    an.add_argument("--start-frame", type=int, default=1)
-    an.add_argument("--fps", type=int, default=24)
-    an.add_argument("--resolution", default="960x720")
+    an.add_argument("--start-frame", type=number(int, minimum=0, maximum=1048574), default=1)
+    an.add_argument("--fps", type=number(int, minimum=1, maximum=240), default=24)
+    an.add_argument("--resolution", type=resolution, default="960x720")
     an.add_argument("--engine", choices=("EEVEE", "CYCLES", "WORKBENCH"), default="EEVEE")
     an.add_argument("--view", choices=("front", "three_quarter"), default="front")
-    an.add_argument("--samples", type=int, default=16, help="render samples (EEVEE/Cycles)")
+    an.add_argument("--samples", type=number(int, minimum=1, maximum=4096), default=16, help="render samples (EEVEE/Cycles)")
     an.add_argument("--each-line", action="store_true",
                     help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
     an.add_argument("--out-dir", help="folder for --each-line clips")
@@ -394,7 +404,7 @@ def make_parser():
     ev.add_argument("--out-dir", required=True)
     ev.add_argument("--methods", default=",".join(METHODS))
     ev.add_argument("--strengths", default="0,0.5,1,2")
-    ev.add_argument("--max-subjects", type=int, default=None, help="hold out only the first N subjects")
+    ev.add_argument("--max-subjects", type=number(int, minimum=1), default=None, help="hold out only the first N subjects")
     ev.add_argument("--no-words", action="store_true", help="skip the ten-word DTW test")
     ev.set_defaults(run=cmd_evaluate)
 
@@ -405,14 +415,34 @@ def make_parser():
 
 def main(argv=None):
     args = make_parser().parse_args(argv)
+
+    def fail(message, code):
+        sys.stderr.write("hyojo %s: error: %s\n" % (args.command, message))
+        return code
     try:
         args.run(args)
+        sys.stdout.flush()
+    except UsageError as error:
+        return fail(error, USAGE_EXIT)
     except HyojoError as error:
-        sys.stderr.write("hyojo %s: error: %s\n" % (args.command, error))
-        return 2
+        return fail(error, DATA_EXIT)
+    except BrokenPipeError:
+        # The reader went away (`hyojo info | head`): nothing more can be printed, so stdout is
+        # pointed at /dev/null for the interpreter's own flush at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return DATA_EXIT
     except KeyboardInterrupt:
         sys.stderr.write("hyojo %s: interrupted\n" % args.command)
         return 130
+    except OSError as error:
+        return fail("%s: %s" % (error.filename, error.strerror) if error.filename else error, DATA_EXIT)
+    except MemoryError:
+        return fail("out of memory; try a smaller input or fewer frames", DATA_EXIT)
+    except Exception as error:  # noqa: BLE001 - a traceback is no message; HYOJO_DEBUG=1 shows it
+        if os.environ.get("HYOJO_DEBUG"):
+            raise
+        return fail("internal error (%s: %s); run with HYOJO_DEBUG=1 for the traceback and report it"
+                    % (type(error).__name__, error), DATA_EXIT)
     return 0
 
 

@@ -25,7 +25,7 @@ def small_db(tmp_path, mesh_db_dir):
 
 def build_fails(db, tmp_path, capsys, *expected):
     out = tmp_path / "model.hyojo"
-    assert cli.main(["build-model", "--db", str(db), "--out", str(out), "--quiet"]) == 2
+    assert cli.main(["build-model", "--db", str(db), "--out", str(out), "--quiet"]) == 1
     message = capsys.readouterr().err.strip().splitlines()[-1]
     for text in expected:
         assert text in message, message

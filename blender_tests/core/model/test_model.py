@@ -102,10 +102,10 @@ def test_damaged_model_file(tmp_path, held_out_model, capsys):
     data[len(data) // 2] ^= 0xFF
     bad = tmp_path / "bad.hyojo"
     bad.write_bytes(bytes(data))
-    assert cli.main(["info", "--model", str(bad)]) == 2
+    assert cli.main(["info", "--model", str(bad)]) == 1
     assert "bad.hyojo" in capsys.readouterr().err
     bad.write_bytes(out.read_bytes()[:1000])
-    assert cli.main(["info", "--model", str(bad)]) == 2
+    assert cli.main(["info", "--model", str(bad)]) == 1
     assert "truncated" in capsys.readouterr().err
     with pytest.raises(HyojoError, match="not a Hyojo model"):
         (tmp_path / "fake.hyojo").write_bytes(b"import os; os.system('echo pwned')\n")

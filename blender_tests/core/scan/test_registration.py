@@ -44,7 +44,7 @@ def test_failed_scans_are_listed_and_no_model_written(scan_db_dir, tmp_path, cap
     manifest["subjects"][0]["files"] = {e: p for e, p in files.items() if e in ("neutral", "u")}
     (db / "manifest.json").write_text(json.dumps(manifest))
     out = tmp_path / "m.hyojo"
-    assert cli.main(["build-model", "--db", str(db), *template_args(str(db)), "--out", str(out), "--quiet"]) == 2
+    assert cli.main(["build-model", "--db", str(db), *template_args(str(db)), "--out", str(out), "--quiet"]) == 1
     message = capsys.readouterr().err
     assert "s000/u" in message and "landmarks" in message and not out.exists()
 
@@ -74,7 +74,7 @@ def test_register_tracked_from_the_neutral(scan_db_dir, tmp_path):
     moved = {k: np.median(np.linalg.norm(v[forehead] - neutral[forehead], axis=1)) * MM_PER_CM
              for k, v in (("tracked", tracked), ("alone", alone))}
     assert moved["tracked"] < 0.6 * moved["alone"] and moved["tracked"] < 1.2, moved
-    assert cli.main(args + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 2
+    assert cli.main(args + ["--out", str(out), "--neutral-landmarks", str(tmp_path / "none.json")]) == 1
 
 
 def test_jobs_needs_scans_to_register(scan_db_dir, tmp_path, capsys):

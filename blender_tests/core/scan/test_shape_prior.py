@@ -87,7 +87,7 @@ def test_cli_register_with_a_prior(scan_db_dir, tmp_path, capsys, ict_face_model
             "--out", str(tmp_path / "n.obj")]
     bad = tmp_path / "small.npz"
     _write_prior(bad, np.zeros((10, 3), np.float32), np.zeros((1, 10, 3), np.float32))
-    assert cli.main(base + ["--shape-prior", str(bad)]) == 2
+    assert cli.main(base + ["--shape-prior", str(bad)]) == 1
     assert "small.npz" in capsys.readouterr().err and not (tmp_path / "n.obj").exists()
     assert cli.main(base + ["--shape-prior-modes", "5"]) == 2  # needs --shape-prior
     assert cli.main(base + ["--shape-prior-weight", "0.5"]) == 2

@@ -93,12 +93,16 @@ def _read_manifest(path):
             manifest = json.load(f)
         manifest["subjects"]  # raises KeyError or TypeError when this is no database manifest
         return manifest
-    except (OSError, ValueError, KeyError, TypeError) as error:
-        raise HyojoError("%s: not a readable database manifest (%s)" % (path, error)) from None
+    except (OSError, ValueError, KeyError, TypeError, RecursionError) as error:
+        raise HyojoError("%s: not a readable database manifest (%s)" % (path, error or type(error).__name__)) from None
 
 
 def _template_paths(root, manifest):
     template = manifest.get("template") or {}
+    if not isinstance(template, dict) or not all(isinstance(template.get(k), (str, type(None)))
+                                                 for k in ("mesh", "landmarks")):
+        raise HyojoError("%s: manifest field 'template' must be an object with mesh and landmarks paths"
+                         % os.path.join(root, "manifest.json"))
     return tuple(os.path.join(root, template[k]) if template.get(k) else None for k in ("mesh", "landmarks"))
 
 
@@ -114,6 +118,8 @@ def scan_template(root):
 def _files_from_manifest(root, allow_scans=False):
     path = os.path.join(root, "manifest.json")
     manifest = _read_manifest(path)
+    if not isinstance(manifest, dict) or not isinstance(manifest.get("subjects"), list):
+        raise HyojoError("%s: manifest field 'subjects' must be a list of subjects" % path)
     entries = manifest["subjects"]
     if manifest.get("kind") == "scan" and not allow_scans:
         raise HyojoError("%s: this database holds raw scans; register them onto a template first "
@@ -126,7 +132,10 @@ def _files_from_manifest(root, allow_scans=False):
         if subject in order:
             raise HyojoError("%s: subject id %r appears twice" % (path, subject))
         order.append(subject)
-        for expression, rel in dict(entry.get("files", {})).items():
+        entry_files = entry.get("files", {})
+        if not isinstance(entry_files, dict) or not all(isinstance(rel, str) and rel for rel in entry_files.values()):
+            raise HyojoError("%s: subject %s: field 'files' must be an object of expression: path" % (path, subject))
+        for expression, rel in entry_files.items():
             if expression not in ALL_EXPRESSIONS:
                 raise HyojoError("%s: subject %s has unknown expression %r (known: %s)"
                                  % (path, subject, expression, ", ".join(ALL_EXPRESSIONS)))

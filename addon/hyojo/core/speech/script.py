@@ -22,6 +22,9 @@ _EXPRESSION_LINE = re.compile(r"^\[expression\s+(\w+)(?:\s+([0-9.]+))?\]$")
 _TAG = re.compile(r"\[(smile|rate)\s+([-+0-9.]+)\]")
 _START = re.compile(r"^\s*(\d+(?:\.\d*)?)\s*s?\s+(.*)$")
 _SRT_TIME = re.compile(r"(\d+):(\d\d):(\d\d)[,.](\d{1,3})\s*-->\s*(\d+):(\d\d):(\d\d)[,.](\d{1,3})")
+_SRT_NEGATIVE = re.compile(r"-\s*\d+:\d\d:\d\d[,.]\d")  # a minus sign before a time
+# Minutes and seconds of a time stamp run to 59; a start of a day or more is no subtitle.
+_LONGEST_SECONDS = 24 * 3600.0
 
 
 @dataclass
@@ -54,6 +57,16 @@ def _tags(text, where):
     return _TAG.sub(" ", text).strip(), smile, rate
 
 
+def _seconds(text, where, what):
+    try:
+        value = float(text)
+    except ValueError:
+        raise HyojoError("%s: %s %r is not a number of seconds" % (where, what, text)) from None
+    if not 0 <= value <= _LONGEST_SECONDS:
+        raise HyojoError("%s: %s %s s is out of range (0 to %g s)" % (where, what, text, _LONGEST_SECONDS))
+    return value
+
+
 def parse_text_script(text, name="script") -> List[Utterance]:
     out = []
     for number, raw in enumerate(text.splitlines(), 1):
@@ -64,11 +77,11 @@ def parse_text_script(text, name="script") -> List[Utterance]:
         start = None
         m = _START.match(line)
         if m:
-            start, line = float(m.group(1)), m.group(2)
+            start, line = _seconds(m.group(1), where, "start time"), m.group(2)
         held = _EXPRESSION_LINE.match(line.strip())
         if held:
-            out.append(Utterance(held.group(1), start, None, 0.0, None, number, held.group(1),
-                                 float(held.group(2) or 1.0)))
+            hold = _seconds(held.group(2), where, "expression length") if held.group(2) else 1.0
+            out.append(Utterance(held.group(1), start, None, 0.0, None, number, held.group(1), hold))
             continue
         body, smile, rate = _tags(line, where)
         if not body:
@@ -87,9 +100,15 @@ def parse_srt(text, name="subtitles") -> List[Utterance]:
         index = next((k for k, l in enumerate(lines) if _SRT_TIME.search(l)), None)
         if index is None:
             raise HyojoError("%s: subtitle block %r has no 'HH:MM:SS,mmm --> HH:MM:SS,mmm' line" % (name, lines[0]))
+        if _SRT_NEGATIVE.search(lines[index]):
+            raise HyojoError("%s: subtitle %r has a negative time" % (name, lines[index]))
         g = _SRT_TIME.search(lines[index]).groups()
+        if any(int(x) > 59 for x in (g[1], g[2], g[5], g[6])):
+            raise HyojoError("%s: subtitle %r has minutes or seconds past 59" % (name, lines[index]))
         t0 = int(g[0]) * 3600 + int(g[1]) * 60 + int(g[2]) + int(g[3].ljust(3, "0")) / 1000
         t1 = int(g[4]) * 3600 + int(g[5]) * 60 + int(g[6]) + int(g[7].ljust(3, "0")) / 1000
+        if t1 > _LONGEST_SECONDS:
+            raise HyojoError("%s: subtitle %r ends after %g hours" % (name, lines[index], _LONGEST_SECONDS / 3600))
         if t1 <= t0:
             raise HyojoError("%s: subtitle %r ends before it starts" % (name, lines[index]))
         body, smile, rate = _tags(" ".join(re.sub(r"<[^>]+>", "", l) for l in lines[index + 1:]),
@@ -105,4 +124,6 @@ def read_script(path):
             text = f.read()
     except OSError as error:
         raise HyojoError("%s: cannot read the script (%s)" % (path, error.strerror)) from None
+    except UnicodeDecodeError:
+        raise HyojoError("%s: not a UTF-8 text file; save the script as UTF-8" % path) from None
     return parse_srt(text, path) if path.lower().endswith(".srt") else parse_text_script(text, path)

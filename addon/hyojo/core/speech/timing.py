@@ -31,6 +31,13 @@ CONSONANT_SHARE = 0.35
 VOICEVOX_FRAME_RATE = 93.75
 VOICEVOX_UPSPEAK_LENGTH = 0.15  # the rising mora VOICEVOX adds to questions (is_interrogative)
 
+# Blender's last frame (MAXFRAME): a timing that ends past it cannot be keyed, so it is refused
+# while reading, with the file and line, instead of failing deep inside Blender.
+BLENDER_MAX_FRAME = 1048574
+# The longest time any timing file may hold: no speech clip runs for a day, and a bound keeps
+# a length like 1e308 from overflowing the frame arithmetic.
+LONGEST_TIME_SECONDS = 24 * 3600.0
+
 VOWEL_KANA = {"a": "ア", "i": "イ", "u": "ウ", "e": "エ", "o": "オ"}
 LAB_SILENCE = ("sil", "silB", "silE", "#")
 LAB_PAUSE = ("pau", "sp", "sps", "pause", "short_pause")
@@ -96,7 +103,10 @@ def _check_fps(fps):
         raise HyojoError("fps must be a number above 0, got %r" % (fps,))
 
 
-def _timed(mora, start, vowel_start, end, fps, pitch=None):
+def _timed(mora, start, vowel_start, end, fps, pitch=None, where="timing"):
+    if not (0 <= start <= end <= LONGEST_TIME_SECONDS) or to_frame(end, fps) > BLENDER_MAX_FRAME:
+        raise HyojoError("%s: mora %r runs from %gs to %gs; times must be 0 or more and end within Blender's "
+                         "frame %d at %g fps" % (where, mora.text, start, end, BLENDER_MAX_FRAME, fps))
     return TimedMora(mora, start, vowel_start, end, to_frame(start, fps), to_frame(end, fps), pitch)
 
 
@@ -122,7 +132,7 @@ def plan_timing(morae, rate=MORAE_PER_SECOND_DEFAULT, fps=24, pause_morae=None, 
         else:
             length = beat
         vowel_start = t + CONSONANT_SHARE * length if mora.kind == "cv" else t
-        out.append(_timed(mora, t, vowel_start, t + length, fps))
+        out.append(_timed(mora, t, vowel_start, t + length, fps, where="timing plan"))
         t += length
     return Timeline(out, t, fps, "plan")
 
@@ -138,13 +148,16 @@ def read_voicevox_query(path):
         raise HyojoError("%s: cannot read the VOICEVOX query (%s)" % (path, error.strerror)) from None
     except ValueError as error:
         raise HyojoError("%s: not JSON (%s); save the engine's /audio_query answer as is" % (path, error)) from None
+    except RecursionError:
+        raise HyojoError("%s: JSON nested too deeply to be a VOICEVOX query" % path) from None
 
 
-def _number(value, where, name, allow_none=False, minimum=0.0):
+def _number(value, where, name, allow_none=False, minimum=0.0, maximum=LONGEST_TIME_SECONDS):
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < minimum:
-        raise HyojoError("%s: %s must be a number >= %g, got %r" % (where, name, minimum, value))
+    if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
+            or not minimum <= value <= maximum):
+        raise HyojoError("%s: %s must be a number from %g to %g, got %r" % (where, name, minimum, maximum, value))
     return float(value)
 
 
@@ -188,11 +201,11 @@ def timing_from_voicevox(query, fps=24, upspeak=True, engine_rounding=True, name
     _check_fps(fps)
     if not isinstance(query, dict) or not isinstance(query.get("accent_phrases"), list):
         raise HyojoError("%s: expected an object with accent_phrases[] (VOICEVOX /audio_query output)" % name)
-    speed = _number(query.get("speedScale", 1.0), name, "speedScale", minimum=1e-6)
+    speed = _number(query.get("speedScale", 1.0), name, "speedScale", minimum=1e-3, maximum=1e3)
     pre = _number(query.get("prePhonemeLength", 0.1), name, "prePhonemeLength")
     post = _number(query.get("postPhonemeLength", 0.1), name, "postPhonemeLength")
     pause_length = _number(query.get("pauseLength"), name, "pauseLength", allow_none=True)
-    pause_scale = _number(query.get("pauseLengthScale", 1.0), name, "pauseLengthScale")
+    pause_scale = _number(query.get("pauseLengthScale", 1.0), name, "pauseLengthScale", maximum=1e3)
 
     def seconds(length):
         length /= speed
@@ -227,7 +240,7 @@ def timing_from_voicevox(query, fps=24, upspeak=True, engine_rounding=True, name
         pos += len(mora.text)
         c_len = seconds(c) if c is not None else 0.0
         v_len = seconds(v)
-        out.append(_timed(mora, t, t + c_len, t + c_len + v_len, fps, pitch))
+        out.append(_timed(mora, t, t + c_len, t + c_len + v_len, fps, pitch, where=name))
         out[-1].added = added
         t += c_len + v_len
     return Timeline(out, t + seconds(post), fps, "voicevox")
@@ -298,7 +311,10 @@ def timing_from_lab(text, fps=24, units="auto", name="label"):
             start, end = float(a) * scale, float(b) * scale
         except ValueError:
             raise HyojoError("%s line %d: times %r %r are not numbers" % (name, number, a, b)) from None
-        if not (math.isfinite(start) and math.isfinite(end)) or end < start or start < previous_end - 1e-6:
+        if not (math.isfinite(start) and math.isfinite(end)) or start < 0 or end > LONGEST_TIME_SECONDS:
+            raise HyojoError("%s line %d: times %s..%s must be finite, 0 or more and at most %g s"
+                             % (name, number, a, b, LONGEST_TIME_SECONDS))
+        if end < start or start < previous_end - 1e-6:
             raise HyojoError("%s line %d: times %s..%s go backwards or overlap the line before" % (name, number, a, b))
         previous_end = end
         segments.append((number, start, end, phoneme))
@@ -346,7 +362,7 @@ def timing_from_lab(text, fps=24, units="auto", name="label"):
     for mora, start, vowel_start, end in morae:
         mora.source_span = (pos, pos + len(mora.text))
         pos += len(mora.text)
-        out.append(_timed(mora, start, vowel_start, end, fps))
+        out.append(_timed(mora, start, vowel_start, end, fps, where=name))
     return Timeline(out, segments[-1][2], fps, "lab")
 
 
