@@ -6,6 +6,7 @@ DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
 .PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy bench-reading clean
+.PHONY: fuzz test-sanitize
 
 all: build
 
@@ -89,5 +90,19 @@ bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 	$(PYTHON) bench/bench_prior_span.py --write-docs
 
+# ---- hardening: fuzzing and sanitizer builds (docs/bad-input.md) ----
+# libFuzzer (clang, ASan+UBSan) on the model, mesh and landmark readers, FUZZ_SECONDS each.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	mkdir -p build-fuzz && cmake -S fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ \
+	  > build-fuzz/configure.log 2>&1 || { cat build-fuzz/configure.log; exit 1; }
+	cmake --build build-fuzz -j2
+	fuzz/run $(FUZZ_SECONDS) build-fuzz
+
+# The core, the module and the C++ tests built with ASan+UBSan and Eigen's asserts (Debug), then
+# ctest and the pytest tree against that module (in build-sanitize/tree, a copy of the sources).
+test-sanitize: deps
+	bin/test-sanitize
+
 clean:
-	rm -rf $(BUILD) addon/hyojo/_native*.so
+	rm -rf $(BUILD) build-fuzz build-sanitize addon/hyojo/_native*.so

@@ -18,7 +18,9 @@ if(HYOJO_BUILD_PYTHON)
   pybind11_add_module(hyojo_native MODULE ${HYOJO_BINDING_SOURCES})
   target_link_libraries(hyojo_native PRIVATE hyojo_core)
   # The module lands inside the add-on package, so Blender and /usr/bin/python3 load one binary.
+  # A sanitizer build puts its own into a copy of the package (bin/test-sanitize).
+  set(HYOJO_MODULE_DIR ${PROJECT_SOURCE_DIR}/addon/hyojo CACHE PATH "where hyojo._native is written")
   set_target_properties(hyojo_native PROPERTIES
     OUTPUT_NAME _native
-    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/addon/hyojo)
+    LIBRARY_OUTPUT_DIRECTORY ${HYOJO_MODULE_DIR})
 endif()
