@@ -179,6 +179,7 @@ def cmd_info(args):
 
 def cmd_sample_db(args):
     from .core.sample.sample_database import write_sample_database
+    output_folder(args.out, "--out")
     write_sample_database(args.out, args.subjects, args.seed, progress=ProgressLine("sample-db"),
                           extra_faces=args.new_faces, kind=args.kind, units=args.units, file_format=args.format)
     sys.stderr.write("sample-db: wrote %d subjects x 8 expressions (%s) to %s%s\n"
@@ -428,10 +429,11 @@ def make_parser():
     rg.set_defaults(run=cmd_register)
 
     sd = sub.add_parser("sample-db", help="write a sample database of people drawn from the built-in face pack")
-    sd.add_argument("--out", required=True)
-    sd.add_argument("--subjects", type=int, default=8)
-    sd.add_argument("--seed", type=int, default=0)
-    sd.add_argument("--new-faces", type=int, default=1, help="neutral faces not in the database (default 1)")
+    sd.add_argument("--out", required=True, help="the folder to write (created)")
+    sd.add_argument("--subjects", type=number(int, minimum=1, maximum=1000), default=8)
+    sd.add_argument("--seed", type=number(int, minimum=0), default=0)
+    sd.add_argument("--new-faces", type=number(int, minimum=0, maximum=1000), default=1,
+                    help="neutral faces not in the database (default 1)")
     sd.add_argument("--kind", choices=("mesh", "scan"), default="mesh",
                     help="mesh: registered meshes in the pack's topology; scan: simulated front range scans (own "
                          "topology, random pose, noise) with SCAN.truth.npz ground truth")
