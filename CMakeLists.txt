@@ -24,6 +24,9 @@ find_package(nanoflann QUIET)
 # METIS orders the non-rigid ICP's sparse normal equations (nested dissection).
 find_library(METIS_LIBRARY NAMES metis REQUIRED)
 find_path(METIS_INCLUDE_DIR NAMES metis.h REQUIRED)
+# espeak-ng speaks Japanese for the speech stage (a voice, and the reference the aligner warps to).
+find_library(ESPEAK_NG_LIBRARY NAMES espeak-ng REQUIRED)
+find_path(ESPEAK_NG_INCLUDE_DIR NAMES espeak-ng/speak_lib.h REQUIRED)
 
 add_subdirectory(native)
 

@@ -2,10 +2,10 @@
 file(GLOB_RECURSE HYOJO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/src/*.cpp)
 add_library(hyojo_core STATIC ${HYOJO_CORE_SOURCES})
 target_include_directories(hyojo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include
-                                      PRIVATE ${LIBSVM_INCLUDE_DIR} ${METIS_INCLUDE_DIR})
+                                      PRIVATE ${LIBSVM_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${ESPEAK_NG_INCLUDE_DIR})
 target_compile_definitions(hyojo_core PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(hyojo_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${OPENBLAS_LIBRARY}
-                                 PRIVATE ${LIBSVM_LIBRARY} ${METIS_LIBRARY} OpenMeshCore)
+                                 PRIVATE ${LIBSVM_LIBRARY} ${METIS_LIBRARY} ${ESPEAK_NG_LIBRARY} OpenMeshCore)
 if(TARGET nanoflann::nanoflann)
   target_link_libraries(hyojo_core PUBLIC nanoflann::nanoflann)
 endif()

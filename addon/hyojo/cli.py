@@ -165,9 +165,31 @@ def cmd_animate(args):
     sources = [x for x in (args.text, args.script, args.voicevox, args.lab) if x]
     if len(sources) != 1:
         raise HyojoError("give exactly one of --text, --script, --voicevox, --lab")
+    _check_voice_arguments(args)
     if args.each_line:
         return _animate_each_line(args)
     _animate_one(args)
+
+
+def _check_voice_arguments(args):
+    """--voice espeak and --audio: what each goes with, and where espeak-ng's WAVs are written."""
+    if args.audio:
+        if not args.text or args.voice or args.wav:
+            raise HyojoError("--audio LINE.wav lip-syncs to your recording of --text; it takes no --voice or --wav")
+    if not args.voice and (args.voice_rate is not None or args.pitch is not None or args.espeak_voice):
+        raise HyojoError("--voice-rate, --pitch and --espeak-voice set espeak-ng's voice: they need --voice espeak")
+    if args.voice:
+        if not (args.text or args.script):
+            raise HyojoError("--voice espeak says --text or --script; VOICEVOX and .lab timing bring their own WAV")
+        if args.rate is not None:
+            raise HyojoError("--rate plans timing in morae a second; espeak-ng's speed is --voice-rate (words a minute)")
+        from . import cli_speak
+        args.voice_settings = cli_speak.voice_settings(args)
+        # the WAV (or per-line WAVs) beside the first output, so the saved .blend finds its sound
+        stem = os.path.splitext(args.out or args.render or args.contact_sheet or args.out_dir or "hyojo")[0]
+        if args.text and not args.wav:
+            args.wav = stem + "_voice.wav"
+        args.voice_dir = stem + "_voice" if args.script else None
 
 
 def _animate_each_line(args):
@@ -217,14 +239,16 @@ def _animate_one(args, quiet=False):
         raise HyojoError("give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png")
     if args.render and not args.render.lower().endswith(".mp4"):
         raise HyojoError("%s: --render writes MP4 files; name it .mp4" % args.render)
-    for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
+    for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.audio,
+                 None if args.voice else args.wav):
         if path and not os.path.exists(path):
             raise HyojoError("%s: file not found" % path)
     blender = shutil.which(os.environ.get("BLENDER", "blender"))
     if not blender:
         raise HyojoError("Blender is not installed (Debian package blender), or set BLENDER to its path")
     job = {k: (os.path.abspath(v) if isinstance(v, str) and k in ("model", "face", "landmarks", "script", "voicevox",
-                                                                    "lab", "wav", "out", "render", "contact_sheet")
+                                                                    "lab", "wav", "out", "render", "contact_sheet",
+                                                                    "audio", "voice_dir")
                else v) for k, v in vars(args).items() if k not in ("run", "command", "each_line", "out_dir")}
     job["resolution"] = [int(x) for x in args.resolution.lower().split("x")]
     with tempfile.TemporaryDirectory() as tmp:
@@ -370,7 +394,16 @@ def make_parser():
     an.add_argument("--script", help="a clip script (.txt, one utterance per line) or subtitles (.srt)")
     an.add_argument("--voicevox", help="VOICEVOX audio_query JSON for the timing")
     an.add_argument("--lab", help=".lab phoneme labels for the timing")
-    an.add_argument("--wav", help="the voice, added as a sound strip (and to the MP4)")
+    an.add_argument("--wav", help="the voice, added as a sound strip (and to the MP4); with --voice espeak, "
+                                  "where its WAV is written (default beside --out/--render)")
+    an.add_argument("--voice", choices=("espeak",),
+                    help="say --text or --script with espeak-ng's voice: its WAV as a sound strip, keys in its timing")
+    an.add_argument("--audio", metavar="LINE.wav",
+                    help="lip sync to your recording of --text: each mora is found in it (refused if it does not match)")
+    an.add_argument("--min-confidence", type=float,
+                    help="with --audio: refuse a worse match of recording and text (default 0.26)")
+    from . import cli_speak
+    cli_speak.add_voice_arguments(an, "--voice-rate")
     an.add_argument("--out", help="write the scene as a .blend")
     an.add_argument("--render", help="render an MP4 (H.264) clip")
     an.add_argument("--contact-sheet", help="render a PNG with one tile per mouth target")
@@ -400,6 +433,8 @@ def make_parser():
 
     from . import cli_morae
     cli_morae.add_parser(sub).set_defaults(run=cli_morae.run)
+    from . import cli_speak
+    cli_speak.add_parser(sub)
     return p
 
 

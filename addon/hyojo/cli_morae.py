@@ -32,6 +32,11 @@ def add_parser(subparsers):
     source = p.add_mutually_exclusive_group()
     source.add_argument("--voicevox", metavar="Q.json", help="take timing from a VOICEVOX audio_query JSON file")
     source.add_argument("--lab", metavar="L.lab", help="take timing from a phoneme label file (seconds or 100 ns)")
+    source.add_argument("--audio", metavar="LINE.wav",
+                        help="find TEXT's morae in a recording of it (aligned to espeak-ng saying TEXT); "
+                             "refused when the recording does not match")
+    p.add_argument("--min-confidence", type=float, default=None,
+                   help="with --audio: refuse a worse match of recording and text (default 0.26)")
     p.add_argument("--lab-units", choices=("auto", "seconds", "100ns"), default="auto",
                    help="time units of --lab (default: detect)")
     p.set_defaults(run=run)
@@ -49,10 +54,20 @@ def build(args):
     from .core.speech.morae import texts_to_morae, vowels
     imported = args.voicevox or args.lab
     if args.text is None and not imported:
-        raise HyojoError("give TEXT to read, or --voicevox Q.json / --lab L.lab to import timing")
-    if imported and args.rate is not None:
-        raise HyojoError("--rate plans timing for TEXT; it cannot change the timing of --voicevox or --lab")
+        raise HyojoError("give TEXT to read, or --voicevox Q.json / --lab L.lab to import timing"
+                         + (" (--audio finds TEXT in the recording: it needs TEXT)" if args.audio else ""))
+    if (imported or args.audio) and args.rate is not None:
+        raise HyojoError("--rate plans timing for TEXT; it cannot change the timing of --voicevox, --lab or --audio")
     read, warnings = texts_to_morae([args.text], _options(args))[0] if args.text is not None else (None, [])
+    if args.audio:
+        from .core.speech.recording import MIN_CONFIDENCE, align_wav
+        timeline, report = align_wav(args.audio, read, args.fps,
+                                     MIN_CONFIDENCE if args.min_confidence is None else args.min_confidence)
+        result = {"text": args.text, "warnings": [w.to_dict() for w in warnings], "rate": None,
+                  "audio": args.audio, "alignment": report}
+        result.update(timeline.to_dict())
+        result["vowels"] = " ".join(vowels(read))
+        return result
     if args.voicevox:
         timeline = timing.timing_from_voicevox(timing.read_voicevox_query(args.voicevox), args.fps,
                                                name=args.voicevox)
@@ -78,8 +93,8 @@ def build_lines(args, lines):
     paying MeCab's start-up once). A line that fails in --strict mode gets an "error" instead."""
     from .core.speech import timing
     from .core.speech.morae import texts_to_morae, vowels
-    if args.text is not None or args.voicevox or args.lab:
-        raise HyojoError("--file reads its own lines; it takes no TEXT, --voicevox or --lab")
+    if args.text is not None or args.voicevox or args.lab or args.audio:
+        raise HyojoError("--file reads its own lines; it takes no TEXT, --voicevox, --lab or --audio")
     rate = timing.MORAE_PER_SECOND_DEFAULT if args.rate is None else args.rate
     options = _options(args)
     try:

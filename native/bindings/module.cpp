@@ -10,6 +10,7 @@ void bind_model(py::module_& m);
 void bind_pca(py::module_& m);
 void bind_registration(py::module_& m);
 void bind_face_fit(py::module_& m);
+void bind_speech(py::module_& m);
 
 PYBIND11_MODULE(_native, m) {
   m.doc() = "Hyojo native core (C++17: Eigen, libsvm, OpenMesh)";
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_native, m) {
   bind_pca(m);
   bind_registration(m);
   bind_face_fit(m);
+  bind_speech(m);
 }

@@ -11,10 +11,11 @@ from .face import (BINDING_PROPERTY, add_expression_shape_keys, binding_of, fit_
                    update_expression_key)
 from .model import build_model, load_model
 from .render import render_clip, render_contact_sheet, setup_render
-from .speech import (animate_expression, animate_lab, animate_script, animate_text, animate_timeline,
-                     animate_voicevox, bake_shapes)
+from .speech import (animate_espeak, animate_expression, animate_lab, animate_recording, animate_script,
+                     animate_text, animate_timeline, animate_voicevox, bake_shapes)
 
-__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "animate_expression", "animate_lab", "animate_script",
+__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "animate_espeak", "animate_expression", "animate_lab",
+           "animate_recording", "animate_script",
            "animate_text", "animate_timeline", "animate_voicevox", "bake_shapes", "binding_of", "bpy_path",
            "build_model", "fit_face", "landmark_name", "landmarks_from_empties", "load_model", "register_face",
            "render_clip", "render_contact_sheet", "setup_render", "update_expression_key"]

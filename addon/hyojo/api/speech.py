@@ -1,5 +1,5 @@
-"""Speech inside Blender: text, VOICEVOX, .lab and script timing keyed on a face's expression keys
-as one NLA strip per utterance (or baked to one exact shape per frame)."""
+"""Speech inside Blender: text, espeak-ng's voice, a recording, VOICEVOX, .lab and script timing keyed
+on a face's expression keys as one NLA strip per utterance (or baked to one exact shape per frame)."""
 import os
 
 import numpy as np
@@ -121,6 +121,48 @@ def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile
     return result
 
 
+def animate_espeak(obj, text, wav_path, start_frame=1, rate=None, pitch=None, voice=None, easing=None, a=None,
+                   smile=0.0, naming=None, spelling=False):
+    """Say `text` with espeak-ng's Japanese voice: its WAV is written to `wav_path` (`//` is the
+    .blend's folder) and added as a sound strip at `start_frame`, and the keys follow its timing.
+    `rate` is in words a minute (default 175), `pitch` 0-100 (default 50), `voice` ja or a variant
+    such as ja+f2."""
+    from ..core.speech import voice as espeak
+    warnings = []
+    speech = espeak.speak_text(text, rate or espeak.DEFAULT_RATE, espeak.DEFAULT_PITCH if pitch is None else pitch,
+                               voice or espeak.DEFAULT_VOICE, _scene_fps(), spelling=spelling, warnings=warnings)
+    path = _voice_path(wav_path)
+    espeak.write_wav(path, speech.samples, speech.sample_rate)
+    result = animate_timeline(obj, speech.timeline, start_frame, text, easing, a, smile, naming, path)
+    result.update(warnings=[str(w) for w in warnings], wav=path)
+    return result
+
+
+def animate_recording(obj, wav_path, text, start_frame=1, easing=None, a=None, smile=0.0, naming=None,
+                      spelling=False, min_confidence=None):
+    """Lip sync to the artist's own recording of `text`: each mora is found in the WAV (aligned to
+    espeak-ng saying the same text), keyed there, and the WAV added as a sound strip at
+    `start_frame`. A recording that does not match the text is refused (HyojoError), nothing keyed.
+    The result's "alignment" holds the confidence and where the speech starts and ends."""
+    from ..core.speech import recording
+    from ..core.speech.morae import text_to_morae
+    warnings = []
+    morae = text_to_morae(text, spelling=spelling, warnings=warnings)
+    path = bpy_path(wav_path)
+    timeline, report = recording.align_wav(path, morae, _scene_fps(), recording.MIN_CONFIDENCE
+                                           if min_confidence is None else min_confidence)
+    result = animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, path)
+    result.update(warnings=[str(w) for w in warnings], alignment=report)
+    return result
+
+
+def _voice_path(path):
+    """An absolute path for a WAV Hyojo writes, its folder made."""
+    path = bpy_path(path)
+    os.makedirs(os.path.dirname(os.path.abspath(path)) or ".", exist_ok=True)
+    return path
+
+
 def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None):
     """Speech timed by a VOICEVOX audio_query JSON (and its WAV as a sound strip)."""
     from ..core.speech.timing import read_voicevox_query, timing_from_voicevox
@@ -135,10 +177,13 @@ def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smi
     return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav)
 
 
-def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, spelling=False):
+def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, spelling=False, voice_dir=None,
+                   voice=None):
     """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
     A line that fails is reported with its line number and the rest go on. All lines are read in
-    one batch (one MeCab start); words read by a fallback are in each result's "warnings"."""
+    one batch (one MeCab start); words read by a fallback are in each result's "warnings".
+    With `voice_dir`, espeak-ng says each line: VOICE_DIR/line_NNN.wav, a sound strip at its start,
+    and the keys follow it; `voice` optionally sets espeak-ng's {"rate", "pitch", "voice"}."""
     from ..core.speech.kana import Options
     from ..core.speech.morae import texts_to_morae
     from ..core.speech.script import GAP_SECONDS, read_script
@@ -156,7 +201,8 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, s
                 end = start + u.hold + 2 * EXPRESSION_RAMP_SECONDS
             else:
                 morae, warnings = read[id(u)]
-                result, end = _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming)
+                result, end = _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming,
+                                                voice_dir and dict(voice or {}, folder=voice_dir))
                 result["warnings"] = [str(w) for w in warnings]
         except HyojoError as error:
             results.append({"line": u.line, "text": u.text, "error": str(error)})
@@ -167,11 +213,23 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, s
     return results
 
 
-def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming):
+def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming, voice=None):
     """One spoken script line (read into `morae`) from `start` seconds; returns (result, end in
-    seconds). An SRT line is spoken faster when needed, so it fits into its subtitle's interval."""
+    seconds). An SRT line is spoken faster when needed, so it fits into its subtitle's interval.
+    With `voice` (espeak-ng options and the folder for its WAVs) espeak-ng says it."""
     from ..core.speech.mouth_plan import LEAD_SECONDS, TAIL_SECONDS
     from ..core.speech.timing import MORAE_PER_SECOND_DEFAULT, plan_timing
+    if voice:
+        from ..core.speech import voice as espeak
+        speech = espeak.speak_morae(morae, voice.get("rate") or espeak.DEFAULT_RATE,
+                                    voice.get("pitch", espeak.DEFAULT_PITCH), voice.get("voice") or espeak.DEFAULT_VOICE,
+                                    fps)
+        wav = _voice_path(os.path.join(voice["folder"], "line_%03d.wav" % u.line))
+        espeak.write_wav(wav, speech.samples, speech.sample_rate)
+        result = animate_timeline(obj, speech.timeline, start_frame + int(round(start * fps)), u.text, easing, a,
+                                  u.smile, naming, wav)
+        result["wav"] = wav
+        return result, start + speech.timeline.duration + TAIL_SECONDS
     rate = u.rate or MORAE_PER_SECOND_DEFAULT
     if u.end is not None and any(not m.is_pause for m in morae):
         room = u.end - start - LEAD_SECONDS - TAIL_SECONDS

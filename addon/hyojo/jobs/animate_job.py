@@ -82,7 +82,17 @@ def animate(obj, job, start):
     """Keys the job's speech source; returns (the results that worked, how many script lines failed)."""
     options = dict(a=job.get("a"), naming=job.get("naming", "hyojo"))
     results = []
-    if job.get("text"):
+    voice = job.get("voice_settings") if job.get("voice") == "espeak" else None
+    if job.get("text") and job.get("audio"):
+        say("aligning %s to the text" % os.path.basename(job["audio"]))
+        results.append(api.animate_recording(obj, job["audio"], job["text"], start, smile=job.get("smile", 0.0),
+                                             min_confidence=job.get("min_confidence"), **options))
+        say("aligned with confidence %.2f" % results[-1]["alignment"]["confidence"])
+    elif job.get("text") and voice:
+        results.append(api.animate_espeak(obj, job["text"], job["wav"], start, rate=voice["rate"], pitch=voice["pitch"],
+                                          voice=voice["voice"], smile=job.get("smile", 0.0), **options))
+        say("wrote %s" % job["wav"])
+    elif job.get("text"):
         results.append(api.animate_text(obj, job["text"], start, rate=job.get("rate"), smile=job.get("smile", 0.0),
                                         sound=job.get("wav"), **options))
     elif job.get("voicevox"):
@@ -90,7 +100,8 @@ def animate(obj, job, start):
     elif job.get("lab"):
         results.append(api.animate_lab(obj, job["lab"], job.get("wav"), start, **options))
     elif job.get("script"):
-        results = api.animate_script(obj, job["script"], start, **options)
+        results = api.animate_script(obj, job["script"], start, voice_dir=job.get("voice_dir") if voice else None,
+                                     voice=voice, **options)
     for r in results:
         if "error" in r:
             say("line %d failed: %s" % (r["line"], r["error"]))
@@ -110,6 +121,10 @@ def write_outputs(scene, job, ok, failed, start, end):
     summary = {"frames": [start, end], "utterances": len(ok), "failed": failed,
                "morae": sum(len(r["mora_frames"]) for r in ok),
                "mora_frames": [f for r in ok for f, _ in r["mora_frames"]]}
+    if any("alignment" in r for r in ok):
+        summary["alignment"] = [r["alignment"] for r in ok if "alignment" in r]
+    if any("wav" in r for r in ok):
+        summary["wav"] = [r["wav"] for r in ok if "wav" in r]
     if job.get("contact_sheet"):
         # One tile per mora (per held expression), labelled with its utterance.
         tiles = [(frame, "%s: %s" % (r["label"], kana)) for r in ok for frame, kana in r["mora_frames"]]

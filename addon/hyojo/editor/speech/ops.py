@@ -1,5 +1,11 @@
-"""The Animate operator: text, VOICEVOX, label or script timing onto the active face's keys."""
+"""The Animate operator: text (silent or said by espeak-ng), a recording, VOICEVOX, label or script
+timing onto the active face's keys."""
+import os
+
+import bpy
+
 from ... import api
+from ...core.errors import HyojoError
 from ..common import FaceOperator, report_failure
 
 
@@ -22,6 +28,17 @@ class HYOJO_OT_animate_speech(FaceOperator):
             if s.source == "TEXT":
                 result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound,
                                           spelling=s.spelling, **options)
+                self._report_warnings(s, result["warnings"])
+            elif s.source == "ESPEAK":
+                result = api.animate_espeak(obj, s.text, s.audio_file or _default_voice_path(s.start_frame),
+                                            s.start_frame, rate=s.voice_rate, pitch=s.voice_pitch, smile=s.smile,
+                                            spelling=s.spelling, **options)
+                self._report_warnings(s, result["warnings"])
+            elif s.source == "RECORDING":
+                if not s.audio_file:
+                    raise HyojoError("choose the recording (a WAV of the text) under Audio")
+                result = api.animate_recording(obj, s.audio_file, s.text, s.start_frame, smile=s.smile,
+                                               spelling=s.spelling, **options)
                 self._report_warnings(s, result["warnings"])
             elif s.source == "VOICEVOX":
                 result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
@@ -48,3 +65,9 @@ class HYOJO_OT_animate_speech(FaceOperator):
             self.report({"WARNING"}, "line %d: %s" % (r["line"], r["error"]))
         self.report({"INFO"}, "%d utterances keyed, %d failed" % (len(results) - len(failed), len(failed)))
         return {"FINISHED"}
+
+
+def _default_voice_path(start_frame):
+    """espeak-ng's WAV beside the saved .blend (//hyojo_voice_F.wav), or in Blender's temporary folder."""
+    name = "hyojo_voice_%d.wav" % start_frame
+    return "//" + name if bpy.data.filepath else os.path.join(bpy.app.tempdir or "/tmp", name)

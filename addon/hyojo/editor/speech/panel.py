@@ -12,10 +12,15 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         s = context.scene.hyojo_speech
         layout = self.layout
         layout.prop(s, "source")
-        if s.source == "TEXT":
+        if s.source in ("TEXT", "ESPEAK", "RECORDING"):
             layout.prop(s, "text")
+        if s.source == "TEXT":
             layout.prop(s, "rate")
-        else:
+        elif s.source == "ESPEAK":
+            row = layout.row(align=True)
+            row.prop(s, "voice_rate")
+            row.prop(s, "voice_pitch")
+        elif s.source != "RECORDING":
             layout.prop(s, "timing_file")
         if s.source != "SCRIPT":
             layout.prop(s, "audio_file")
@@ -23,7 +28,7 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.prop(s, "start_frame")
         row.prop(s, "easing_a")
-        if s.source in ("TEXT", "SCRIPT"):
+        if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")
         if s.reading_warnings:

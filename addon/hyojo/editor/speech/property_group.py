@@ -2,14 +2,24 @@
 import bpy
 
 from ...core.speech.timing import MORAE_PER_SECOND_DEFAULT
+from ...core.speech.voice import DEFAULT_PITCH, DEFAULT_RATE, RATE_RANGE
 
 
 class HyojoSpeechSettings(bpy.types.PropertyGroup):
-    source: bpy.props.EnumProperty(name="Source", default="TEXT", items=[
-        ("TEXT", "Text", "Type the words; timing from the speaking rate"),
-        ("VOICEVOX", "VOICEVOX", "Timing from a VOICEVOX audio_query JSON"),
-        ("LAB", "Label", "Timing from a .lab phoneme label file"),
+    # The voice: none (timing from the rate), espeak-ng, a VOICEVOX query or .lab file with its WAV,
+    # or the artist's own recording; or a whole script.
+    source: bpy.props.EnumProperty(name="Voice", default="TEXT", items=[
+        ("TEXT", "None", "Type the words; timing from the speaking rate, no sound"),
+        ("ESPEAK", "espeak-ng", "Type the words; espeak-ng says them (a robotic offline voice): "
+                                "its WAV becomes a sound strip and the keys follow it"),
+        ("VOICEVOX", "VOICEVOX JSON", "Timing from a VOICEVOX audio_query JSON"),
+        ("LAB", ".lab", "Timing from a .lab phoneme label file"),
+        ("RECORDING", "Recording", "Your recording of the text: each mora is found in the WAV and keyed there"),
         ("SCRIPT", "Script", "A whole clip from a script (.txt, one utterance per line) or subtitles (.srt)")])
+    voice_rate: bpy.props.IntProperty(name="Voice Rate", default=DEFAULT_RATE, min=RATE_RANGE[0], max=RATE_RANGE[1],
+                                      description="espeak-ng's speed in words a minute")
+    voice_pitch: bpy.props.IntProperty(name="Voice Pitch", default=DEFAULT_PITCH, min=0, max=100,
+                                       description="espeak-ng's pitch")
     text: bpy.props.StringProperty(name="Text", default="だいがく", description="Kana, romaji or kanji")
     rate: bpy.props.FloatProperty(name="Rate", default=MORAE_PER_SECOND_DEFAULT, min=1.0, max=20.0,
                                   description="Morae per second (everyday Japanese about 8, careful speech 5-6)")
@@ -21,7 +31,8 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
     timing_file: bpy.props.StringProperty(name="File", subtype="FILE_PATH",
                                           description="VOICEVOX query JSON, .lab file, or script")
     audio_file: bpy.props.StringProperty(name="Audio", subtype="FILE_PATH",
-                                         description="WAV to add as a sound strip at the start frame")
+                                         description="WAV to add as a sound strip at the start frame (Recording: "
+                                                     "the recording; espeak-ng: where its WAV is written)")
     spelling: bpy.props.BoolProperty(name="As Spelled", default=False,
                                      description="Read kanji as their kana are written (映像 e i o u, as the paper "
                                                  "spells its words) instead of as said (e e o o)")
