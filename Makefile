@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy bench-reading clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo demo-ict evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align clean
 
 all: build
 
@@ -46,7 +46,7 @@ demo: build
 	bin/hyojo sample-db --out out/demo/db --subjects 8 --new-faces 1
 	bin/hyojo build-model --db out/demo/db --out out/demo/model.hyojo
 	bin/hyojo animate --model out/demo/model.hyojo --face out/demo/db/new_faces/s008.obj \
-	  --script docs/examples/paper_words.txt --resolution 640x480 --samples 8 \
+	  --script docs/examples/paper_words.txt --voice espeak --resolution 640x480 --samples 8 \
 	  --out out/demo.blend --contact-sheet out/demo_contact_sheet.png --render out/demo.mp4
 	@echo "demo: wrote out/demo.mp4, out/demo_contact_sheet.png and out/demo.blend"
 
@@ -85,6 +85,11 @@ bench-reading: deps
 
 # Registration against the ground truth and the models it gives (12 subjects, about 45 minutes),
 # then how much a shape prior has to span (6 neutrals, 4 minutes).
+# Lip sync to a recording on test signals whose truth is known, and its speed per minute of
+# audio (1, 2 and 5 minutes; about 2 minutes in all).
+bench-align: build
+	$(PYTHON) bench/bench_align.py --write-docs
+
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 	$(PYTHON) bench/bench_prior_span.py --write-docs

@@ -45,6 +45,10 @@ JA_JP = {
     "Start Frame": "開始フレーム",
     "Audio": "音声",
     "Script": "台本",
+    "Voice": "声",
+    "Recording": "録音",
+    "Voice Rate": "声の速さ",
+    "Voice Pitch": "声の高さ",
     "smile_closed": "閉口笑顔",
     "smile_open": "開口笑顔",
 }
