@@ -70,7 +70,7 @@ std::string hand_written(const std::string& name, int format, int bits, int chan
 
 TEST(WavFile, WritesAndReadsSixteenBitMono) {
   Audio a{{0.0f, 0.5f, -0.5f, 1.0f, -1.0f, 2.0f}, 16000};
-  write_wav(tmp("mono.wav"), a);
+  write_wav(tmp("mono.wav"), a.view());
   const Audio b = read_wav(tmp("mono.wav"));
   EXPECT_EQ(b.sample_rate, 16000);
   ASSERT_EQ(b.samples.size(), a.samples.size());

@@ -91,9 +91,8 @@ void bind_speech(py::module_& m) {
     return py::make_tuple(vector_to_numpy(std::move(a.samples)), rate);
   }, py::arg("path"), "A WAV file as (mono float32 samples, sample_rate); channels are averaged.");
   m.def("write_wav", [](const std::string& path, const CArray<float>& samples, int rate) {
-    Audio a{std::vector<float>(samples.data(), samples.data() + samples.size()), rate};
     py::gil_scoped_release release;
-    write_wav(path, a);
+    write_wav(path, view_of(samples, rate));
   }, py::arg("path"), py::arg("samples"), py::arg("sample_rate"), "Write 16-bit mono PCM WAV, atomically.");
   m.def("align_to_synthetic", [](const CArray<float>& recording, int recording_rate, const CArray<float>& synthetic,
                                  int synthetic_rate, const std::vector<double>& times, const AlignOptions& options) {

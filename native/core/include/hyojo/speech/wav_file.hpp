@@ -12,6 +12,6 @@ namespace hyojo::speech {
 Audio read_wav(const std::string& path);
 
 // Writes 16-bit mono PCM atomically (clipping to [-1, 1]).
-void write_wav(const std::string& path, const Audio& audio);
+void write_wav(const std::string& path, const AudioView& audio);
 
 }  // namespace hyojo::speech

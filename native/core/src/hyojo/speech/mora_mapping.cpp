@@ -186,10 +186,8 @@ std::string espeak_text(const std::vector<MoraSpec>& morae) {
       const auto it = m.vowel.empty() ? vowel_kana().end() : vowel_kana().find(m.vowel[0]);
       if (it == vowel_kana().end()) throw Error("long mora '" + m.text + "' has no vowel");
       text += it->second;
-    } else if (m.kind == "pause") {
-      text += m.text == " " ? std::string(" ") : m.text;
     } else {
-      text += m.text;
+      text += m.text;  // a pause's text is 、 。 or a space, which espeak-ng pauses at too
     }
   }
   return text;

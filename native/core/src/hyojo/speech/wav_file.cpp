@@ -109,14 +109,14 @@ Audio read_wav(const std::string& path) {
   return audio;
 }
 
-void write_wav(const std::string& path, const Audio& audio) {
+void write_wav(const std::string& path, const AudioView& audio) {
   if (audio.sample_rate <= 0) throw Error(path + ": sample rate must be above 0");
-  std::vector<unsigned char> out(44 + 2 * audio.samples.size());
+  std::vector<unsigned char> out(44 + 2 * audio.size);
   auto put32 = [&](size_t at, uint32_t v) {
     for (int k = 0; k < 4; ++k) out[at + k] = (v >> (8 * k)) & 0xFF;
   };
   auto put16 = [&](size_t at, uint16_t v) { out[at] = v & 0xFF, out[at + 1] = v >> 8; };
-  const uint32_t data_bytes = uint32_t(2 * audio.samples.size());
+  const uint32_t data_bytes = uint32_t(2 * audio.size);
   std::memcpy(&out[0], "RIFF", 4);
   put32(4, 36 + data_bytes);
   std::memcpy(&out[8], "WAVEfmt ", 8);
@@ -129,8 +129,8 @@ void write_wav(const std::string& path, const Audio& audio) {
   put16(34, 16);
   std::memcpy(&out[36], "data", 4);
   put32(40, data_bytes);
-  for (size_t i = 0; i < audio.samples.size(); ++i) {
-    const float v = std::clamp(audio.samples[i], -1.0f, 1.0f);
+  for (size_t i = 0; i < audio.size; ++i) {
+    const float v = std::clamp(audio.data[i], -1.0f, 1.0f);
     put16(44 + 2 * i, uint16_t(int16_t(std::lround(v * 32767.0f))));
   }
   write_file_atomically(path, [&](std::FILE* f) {
