@@ -191,9 +191,31 @@ def cmd_animate(args):
     sources = [x for x in (args.text, args.script, args.voicevox, args.lab) if x]
     if len(sources) != 1:
         raise UsageError("give exactly one of --text, --script, --voicevox, --lab")
+    _check_voice_arguments(args)
     if args.each_line:
         return _animate_each_line(args)
     _animate_one(args)
+
+
+def _check_voice_arguments(args):
+    """--voice espeak and --audio: what each goes with, and where espeak-ng's WAVs are written."""
+    if args.audio:
+        if not args.text or args.voice or args.wav:
+            raise UsageError("--audio LINE.wav lip-syncs to your recording of --text; it takes no --voice or --wav")
+    if not args.voice and (args.voice_rate is not None or args.pitch is not None or args.espeak_voice):
+        raise UsageError("--voice-rate, --pitch and --espeak-voice set espeak-ng's voice: they need --voice espeak")
+    if args.voice:
+        if not (args.text or args.script):
+            raise UsageError("--voice espeak says --text or --script; VOICEVOX and .lab timing bring their own WAV")
+        if args.rate is not None:
+            raise UsageError("--rate plans timing in morae a second; espeak-ng's speed is --voice-rate (words a minute)")
+        from . import cli_speak
+        args.voice_settings = cli_speak.voice_settings(args)
+        # the WAV (or per-line WAVs) beside the first output, so the saved .blend finds its sound
+        stem = os.path.splitext(args.out or args.render or args.contact_sheet or args.out_dir or "hyojo")[0]
+        if args.text and not args.wav:
+            args.wav = stem + "_voice.wav"
+        args.voice_dir = stem + "_voice" if args.script else None
 
 
 def _animate_each_line(args):
@@ -251,7 +273,8 @@ def _animate_one(args, quiet=False):
         raise UsageError("give --out scene.blend, --render clip.mp4, --contact-sheet sheet.png or --export face.glb")
     if args.render and not args.render.lower().endswith(".mp4"):
         raise UsageError("%s: --render writes MP4 files; name it .mp4" % args.render)
-    for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.wav):
+    for path in (args.model, args.face, args.landmarks, args.script, args.voicevox, args.lab, args.audio,
+                 None if args.voice else args.wav):
         if path and not os.path.exists(path):
             raise HyojoError("%s: file not found" % path)
     blender = _find_blender()
@@ -259,7 +282,7 @@ def _animate_one(args, quiet=False):
         raise HyojoError("%s: --export writes binary glTF; name it .glb" % args.export)
     job = {k: (os.path.abspath(v) if isinstance(v, str) and k in ("model", "face", "landmarks", "script", "voicevox",
                                                                     "lab", "wav", "out", "render", "contact_sheet",
-                                                                    "export")
+                                                                    "export", "audio", "voice_dir")
                else v) for k, v in vars(args).items() if k not in ("run", "command", "each_line", "out_dir")}
     job["resolution"] = [int(x) for x in args.resolution.lower().split("x")]
     with tempfile.TemporaryDirectory() as tmp:
@@ -351,8 +374,8 @@ def _add_prior_arguments(parser):
                         help="identity modes in the template's topology (e.g. ICT-FaceKit's), fitted to each scan "
                              "before the ICP: less sliding on the neck, cheeks and forehead (default with the face "
                              "pack's template: its first 30 modes; 'none': no prior)")
-    parser.add_argument("--shape-prior-modes", type=int, metavar="K", help="use the prior's first K modes (default all)")
-    parser.add_argument("--shape-prior-weight", type=float, metavar="W",
+    parser.add_argument("--shape-prior-modes", type=number(int, minimum=1), metavar="K", help="use the prior's first K modes (default all)")
+    parser.add_argument("--shape-prior-weight", type=number(above=0), metavar="W",
                         help="how tightly the prior's weights are held to their spread (default 1; lower, e.g. 0.1, "
                              "lets a model that spans your subjects follow the scan more closely)")
     parser.add_argument("--blendshapes", metavar="SHAPES.npz",
@@ -449,14 +472,23 @@ def make_parser():
     an.add_argument("--script", help="a clip script (.txt, one utterance per line) or subtitles (.srt)")
     an.add_argument("--voicevox", help="VOICEVOX audio_query JSON for the timing")
     an.add_argument("--lab", help=".lab phoneme labels for the timing")
-    an.add_argument("--wav", help="the voice, added as a sound strip (and to the MP4)")
+    an.add_argument("--wav", help="the voice, added as a sound strip (and to the MP4); with --voice espeak, "
+                                  "where its WAV is written (default beside --out/--render)")
+    an.add_argument("--voice", choices=("espeak",),
+                    help="say --text or --script with espeak-ng's voice: its WAV as a sound strip, keys in its timing")
+    an.add_argument("--audio", metavar="LINE.wav",
+                    help="lip sync to your recording of --text: each mora is found in it (refused if it does not match)")
+    an.add_argument("--min-confidence", type=number(minimum=0, maximum=1),
+                    help="with --audio: refuse a worse match of recording and text (default 0.26)")
+    from . import cli_speak
+    cli_speak.add_voice_arguments(an, "--voice-rate")
     an.add_argument("--out", help="write the scene as a .blend")
     an.add_argument("--render", help="render an MP4 (H.264) clip")
     an.add_argument("--contact-sheet", help="render a PNG with one tile per mouth target")
     an.add_argument("--export", help="write the face and its speech as glTF (.glb): morph targets and weights")
-    an.add_argument("--rate", type=float, help="morae per second (default 6.5)")
-    an.add_argument("--a", type=float, help="sigmoid coefficient (default 10)")
-    an.add_argument("--smile", type=float, default=0.0)
+    an.add_argument("--rate", type=number(above=0, maximum=100), help="morae per second (default 6.5)")
+    an.add_argument("--a", type=number(above=0), help="sigmoid coefficient (default 10)")
+    an.add_argument("--smile", type=number(minimum=0, maximum=1), default=0.0)
     an.add_argument("--naming", choices=("hyojo", "vrm", "mmd"), default="hyojo")
     an.add_argument("--start-frame", type=number(int, minimum=0, maximum=1048574), default=1)
     an.add_argument("--fps", type=number(int, minimum=1, maximum=240), default=24)
@@ -480,18 +512,20 @@ def make_parser():
     ev.add_argument("--out-dir", required=True)
     ev.add_argument("--methods", default=",".join(METHODS))
     ev.add_argument("--strengths", default="0,0.5,1,2")
-    ev.add_argument("--max-subjects", type=int, default=None, help="hold out only the first N subjects")
+    ev.add_argument("--max-subjects", type=number(int, minimum=1), default=None, help="hold out only the first N subjects")
     ev.add_argument("--no-words", action="store_true", help="skip the ten-word test (lip-reading and DTW observers)")
     ev.add_argument("--no-speech", action="store_true", help="skip the speech numbers (reading, alignment)")
     ev.add_argument("--reading-corpus", default=JSUT_KANA_IN_SOURCE_TREE,
                     help="TSV of id, text, official kana (default: the JSUT basic5000 set in the source tree)")
-    ev.add_argument("--reading-limit", type=int, default=None, help="read only the corpus's first N sentences")
+    ev.add_argument("--reading-limit", type=number(int, minimum=1), default=None, help="read only the corpus's first N sentences")
     ev.add_argument("--alignment", metavar="FILE.json",
                     help="the alignment benchmark's results (mora-boundary error on synthetic recordings)")
     ev.set_defaults(run=cmd_evaluate)
 
     from . import cli_morae
     cli_morae.add_parser(sub).set_defaults(run=cli_morae.run)
+    from . import cli_speak
+    cli_speak.add_parser(sub)
     return p
 
 
