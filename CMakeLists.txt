@@ -25,7 +25,8 @@ find_package(nanoflann QUIET)
 find_library(METIS_LIBRARY NAMES metis REQUIRED)
 find_path(METIS_INCLUDE_DIR NAMES metis.h REQUIRED)
 # espeak-ng speaks Japanese for the speech stage (a voice, and the reference the aligner warps to).
-find_library(ESPEAK_NG_LIBRARY NAMES espeak-ng REQUIRED)
+# Only its header: the library is opened at run time (native/.../speech/espeak_library), so the add-on
+# zip needs no espeak-ng to load, and says what to install when a voice is asked for.
 find_path(ESPEAK_NG_INCLUDE_DIR NAMES espeak-ng/speak_lib.h REQUIRED)
 
 add_subdirectory(native)

@@ -138,8 +138,8 @@ ROWS = [
         "--template and --template-landmarks go together", USAGE),
     Row("--shape-prior-weight 0", "hyojo build-model --db {db} --out {tmp}/m.hyojo --shape-prior-weight 0",
         "argument --shape-prior-weight: 0 must be above 0", USAGE),
-    Row("--shape-prior-modes without --shape-prior", "hyojo build-model --db {db} --out {tmp}/m.hyojo --shape-prior-modes 5",
-        "--shape-prior-modes goes with --shape-prior", USAGE),
+    Row("--shape-prior-modes for registered meshes", "hyojo build-model --db {db} --out {tmp}/m.hyojo --shape-prior-modes 5",
+        "--shape-prior-modes is for registering raw scans, and", USAGE),
     Row("--frames 1e8", "hyojo generate --model {model} --face {face} --expression a --frames 1e8 --out-dir {tmp}/f",
         "argument --frames: '1e8' is not a whole number", USAGE),
     Row("--frames 100000000", "hyojo generate --model {model} --face {face} --expression a --frames 100000000 "
@@ -173,7 +173,7 @@ ROWS = [
     Row("two timing sources", "hyojo animate --model {model} --face {face} --text あ --lab {tmp}/x.lab --out {tmp}/o.blend",
         "give exactly one of --text, --script, --voicevox, --lab", USAGE),
     Row("animate without an output", "hyojo animate --model {model} --face {face} --text あ",
-        "give --out scene.blend, --render clip.mp4 or --contact-sheet sheet.png", USAGE),
+        "give --out scene.blend, --render clip.mp4, --contact-sheet sheet.png or --export face.glb", USAGE),
     Row("--render not .mp4", "hyojo animate --model {model} --face {face} --text あ --render {tmp}/clip.avi",
         "--render writes MP4 files; name it .mp4", USAGE),
     Row("--each-line without --script", "hyojo animate --model {model} --face {face} --text あ --each-line "
@@ -188,7 +188,7 @@ ROWS = [
         "--methods: unknown method 'magic'", USAGE),
     Row("evaluate --out-dir that is a file", "hyojo evaluate --db {db} --out-dir {model}", "is a file; give a folder",
         USAGE),
-    Row("sample-db --subjects 1", "hyojo sample-db --out {tmp}/db --subjects 1", "argument --subjects: 1 must be at least 2",
+    Row("sample-db --subjects 0", "hyojo sample-db --out {tmp}/db --subjects 0", "argument --subjects: 0 must be at least 1",
         USAGE),
     # -- model files (exit 1) --
     Row("a model file that is missing", "hyojo info --model {tmp}/none.hyojo", "none.hyojo: model file not found"),
@@ -293,7 +293,7 @@ ROWS = [
         files={"deep.json": "[" * 100000 + "]" * 100000}),
     Row("VOICEVOX query that is not JSON", "hyojo morae --voicevox {bad.json}", "not JSON",
         files={"bad.json": "{accent_phrases"}),
-    Row("morae --fps 0", "hyojo morae あ --fps 0", "fps must be a number above 0"),
+    Row("morae --fps 0", "hyojo morae あ --fps 0", "argument --fps: 0 must be above 0", USAGE),
     # -- scripts and subtitles, through the API (exit: HyojoError) --
     Row("an SRT with a negative time", "hyojo.core.speech.script.read_script({neg.srt})", "has a negative time",
         files={"neg.srt": "1\n-00:00:01,000 --> 00:00:02,000\nあ\n"}),

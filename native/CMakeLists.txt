@@ -5,7 +5,7 @@ target_include_directories(hyojo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/in
                                       PRIVATE ${LIBSVM_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${ESPEAK_NG_INCLUDE_DIR})
 target_compile_definitions(hyojo_core PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(hyojo_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${OPENBLAS_LIBRARY}
-                                 PRIVATE ${LIBSVM_LIBRARY} ${METIS_LIBRARY} ${ESPEAK_NG_LIBRARY} OpenMeshCore)
+                                 PRIVATE ${LIBSVM_LIBRARY} ${METIS_LIBRARY} OpenMeshCore ${CMAKE_DL_LIBS})
 if(TARGET nanoflann::nanoflann)
   target_link_libraries(hyojo_core PUBLIC nanoflann::nanoflann)
 endif()

@@ -52,10 +52,11 @@ def cmd_build_model(args):
                          % (len(reports), mean))
         model = build_model(db, progress=progress, **options)
     else:
-        if args.shape_prior or args.blendshapes or args.jobs:
+        registering = [flag for flag in ("shape_prior", "blendshapes", "jobs", "shape_prior_modes", "shape_prior_weight")
+                       if getattr(args, flag) not in (None, "")]
+        if registering:
             raise UsageError("--%s is for registering raw scans, and %s holds registered meshes"
-                             % ("shape-prior" if args.shape_prior else "blendshapes" if args.blendshapes else "jobs",
-                                args.db))
+                             % (registering[0].replace("_", "-"), args.db))
         model, db = build_model_from_folder(args.db, progress=progress, **options)
     if db.missing:
         for subject, names in sorted(db.missing.items()):

@@ -25,10 +25,10 @@ def add_parser(subparsers):
 def add_voice_arguments(p, rate_flag):
     """espeak-ng's rate (named `rate_flag`), --pitch and --espeak-voice, shared with `animate --voice espeak`."""
     from .core.speech import voice
-    p.add_argument(rate_flag, dest="voice_rate", type=number(minimum=80, maximum=450), default=None, metavar="WPM",
+    p.add_argument(rate_flag, dest="voice_rate", type=number(), default=None, metavar="WPM",
                    help="espeak-ng's speed in words a minute, %d-%d (default %d)"
                         % (voice.RATE_RANGE + (voice.DEFAULT_RATE,)))
-    p.add_argument("--pitch", type=number(minimum=0, maximum=100), default=None, help="espeak-ng's pitch 0-100 (default %d)" % voice.DEFAULT_PITCH)
+    p.add_argument("--pitch", type=number(), default=None, help="espeak-ng's pitch 0-100 (default %d)" % voice.DEFAULT_PITCH)
     p.add_argument("--espeak-voice", default=None, metavar="NAME",
                    help="espeak-ng voice, e.g. ja+f2, ja+m3 (default %s)" % voice.DEFAULT_VOICE)
 

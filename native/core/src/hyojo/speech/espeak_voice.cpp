@@ -1,6 +1,6 @@
 #include "hyojo/speech/espeak_voice.hpp"
 
-#include <espeak-ng/speak_lib.h>
+#include "hyojo/speech/espeak_library.hpp"
 
 #include <cstring>
 #include <mutex>
@@ -22,7 +22,7 @@ std::mutex& engine_lock() {
 int engine_rate() {
   static const int rate = [] {
     // DONT_EXIT: a missing data folder is an error code here, not an exit() of the whole process.
-    const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+    const int r = espeak_library().initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
     return r;
   }();
@@ -48,21 +48,22 @@ int collect(short* wav, int count, espeak_EVENT* events) {
 
 Synthesis synthesize(const std::string& text, const VoiceOptions& options) {
   std::lock_guard<std::mutex> guard(engine_lock());
+  const EspeakLibrary& espeak = espeak_library();
   Synthesis out;
   out.audio.sample_rate = engine_rate();
-  if (espeak_SetVoiceByName(options.voice.c_str()) != EE_OK)
+  if (espeak.set_voice_by_name(options.voice.c_str()) != EE_OK)
     throw Error("espeak-ng has no voice '" + options.voice + "' (try ja, or a variant such as ja+f2, ja+m3)");
   if (options.rate < espeakRATE_MINIMUM || options.rate > espeakRATE_MAXIMUM)
     throw Error("voice rate " + std::to_string(options.rate) + " words per minute is outside espeak-ng's " +
                 std::to_string(espeakRATE_MINIMUM) + "-" + std::to_string(espeakRATE_MAXIMUM));
   if (options.pitch < 0 || options.pitch > 100)
     throw Error("voice pitch " + std::to_string(options.pitch) + " is outside 0-100");
-  espeak_SetParameter(espeakRATE, options.rate, 0);
-  espeak_SetParameter(espeakPITCH, options.pitch, 0);
-  espeak_SetSynthCallback(collect);
-  const espeak_ERROR status = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
+  espeak.set_parameter(espeakRATE, options.rate, 0);
+  espeak.set_parameter(espeakPITCH, options.pitch, 0);
+  espeak.set_synth_callback(collect);
+  const espeak_ERROR status = espeak.synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
                                            nullptr, &out);
-  espeak_Synchronize();
+  espeak.synchronize();
   if (status != EE_OK) throw Error("espeak-ng could not speak the text (error " + std::to_string(status) + ")");
   if (out.audio.samples.empty() || out.phonemes.empty())
     throw Error("espeak-ng spoke nothing for the text '" + text + "'");
