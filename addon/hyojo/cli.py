@@ -233,15 +233,19 @@ def _animate_one(args, quiet=False):
         with open(job_path, "w") as f:
             json.dump(job, f)
         script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "jobs", "animate_job.py")
-        r = subprocess.run([blender, "-b", "--factory-startup", "--python", script, "--", job_path],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        # The job's lines are passed on as they come: a long render says how far it is.
+        r = subprocess.Popen([blender, "-b", "--factory-startup", "--python", script, "--", job_path],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         reasons = []
-        for line in r.stderr.splitlines():
+        for line in r.stderr:
+            line = line.rstrip("\n")
             if line.startswith("animate:") or line.startswith("Traceback") or line.startswith("  "):
                 if not quiet:
                     sys.stderr.write(line + "\n")
+                    sys.stderr.flush()
                 if "failed:" in line or "error:" in line:
                     reasons.append(line.split("failed:" if "failed:" in line else "error:", 1)[1].strip())
+        r.wait()
         if os.path.exists(summary_path) and not quiet:
             with open(summary_path) as f:
                 _write_json(json.load(f))
@@ -384,6 +388,7 @@ def make_parser():
     an.add_argument("--engine", choices=("EEVEE", "CYCLES", "WORKBENCH"), default="EEVEE")
     an.add_argument("--view", choices=("front", "three_quarter"), default="front")
     an.add_argument("--samples", type=int, default=16, help="render samples (EEVEE/Cycles)")
+    an.add_argument("--captions", action="store_true", help="show the current word and mora in the renders")
     an.add_argument("--each-line", action="store_true",
                     help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
     an.add_argument("--out-dir", help="folder for --each-line clips")

@@ -10,11 +10,12 @@ from ..blender.paths import bpy_path
 from .face import (BINDING_PROPERTY, add_expression_shape_keys, binding_of, fit_face, register_face,
                    update_expression_key)
 from .model import build_model, load_model
-from .render import render_clip, render_contact_sheet, setup_render
+from .render import add_face_parts, parts_missing_reason, render_clip, render_contact_sheet, setup_render
 from .speech import (animate_expression, animate_lab, animate_script, animate_text, animate_timeline,
                      animate_voicevox, bake_shapes)
 
-__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "animate_expression", "animate_lab", "animate_script",
-           "animate_text", "animate_timeline", "animate_voicevox", "bake_shapes", "binding_of", "bpy_path",
-           "build_model", "fit_face", "landmark_name", "landmarks_from_empties", "load_model", "register_face",
-           "render_clip", "render_contact_sheet", "setup_render", "update_expression_key"]
+__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "animate_expression", "animate_lab",
+           "animate_script", "animate_text", "animate_timeline", "animate_voicevox", "bake_shapes", "binding_of",
+           "bpy_path", "build_model", "fit_face", "landmark_name", "landmarks_from_empties", "load_model",
+           "parts_missing_reason", "register_face", "render_clip", "render_contact_sheet", "setup_render",
+           "update_expression_key"]

@@ -58,8 +58,9 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
         strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label)
     if sound:
         speech_keys.add_sound(bpy.context.scene, sound, start_frame)
-    return _result(label, start_frame, track, len(timeline.morae), strip.action,
-                   _mora_frames(timeline, track, start_frame))
+    mora_frames = _mora_frames(timeline, track, start_frame)
+    speech_keys.store_morae(strip, mora_frames)  # the captions read them back
+    return _result(label, start_frame, track, len(timeline.morae), strip.action, mora_frames)
 
 
 def _mora_frames(timeline, track, start_frame):

@@ -1,6 +1,6 @@
 """Render preset for clips: a camera framed on the face from its landmarks (front or three-quarter),
-a three-point light rig, a material that shows the scan colours, EEVEE (or Cycles without the
-denoiser), MP4 (H.264, AAC when the scene has sound) and a PNG contact sheet of key frames."""
+a three-point light rig, the skin material, EEVEE (or Cycles without the denoiser), MP4 (H.264,
+AAC when the scene has sound) and a PNG contact sheet of key frames, both reporting progress."""
 import math
 import os
 import shutil
@@ -12,14 +12,16 @@ from mathutils import Matrix, Vector
 
 from ..core.atomic import replacing
 from ..core.errors import HyojoError
+from .materials import skin_material
 from .speech_keys import sequencer_strips
 
-MATERIAL = "Hyojo skin"
 # Framing from the landmarks: the picture's centre lies this share of the way from the eyes to the
-# chin (about the nose tip), and the picture is this many eye-to-chin distances high (forehead
-# and chin with some room around them).
+# chin (about the nose tip), and the picture is this many eye-to-chin distances high. A face is
+# about 1.8 eye-to-chin distances from hairline to chin, so it fills about 75% of the frame's
+# height, with room under the chin for captions.
 CENTRE_TOWARDS_CHIN = 0.35
-HEIGHT_PER_EYES_TO_CHIN = 2.6
+HEIGHT_PER_EYES_TO_CHIN = 2.3
+THREE_QUARTER_PIVOT_DEPTH = 0.17  # the turn's pivot this share of the frame's height behind the centre
 FRAME_MARGIN = 1.05    # the face's height fills the frame but for this much room
 LIGHT_SIZE = 0.6       # area lights this share of the face's height: soft, but still modelling
 
@@ -52,26 +54,6 @@ def _look_at(obj, target, up):
     obj.rotation_euler = Matrix((x_axis, y_axis, z_axis)).transposed().to_euler()
 
 
-def skin_material(obj):
-    """A material that shows the mesh's colour attribute (the scan colours) as base colour."""
-    material = bpy.data.materials.get(MATERIAL) or bpy.data.materials.new(MATERIAL)
-    material.use_nodes = True
-    nodes, links = material.node_tree.nodes, material.node_tree.links
-    bsdf = next(n for n in nodes if n.type == "BSDF_PRINCIPLED")
-    bsdf.inputs["Roughness"].default_value = 0.55
-    colors = obj.data.color_attributes
-    if len(colors):
-        attribute = nodes.get("Hyojo colour") or nodes.new("ShaderNodeAttribute")
-        attribute.name = "Hyojo colour"
-        attribute.attribute_name = colors[0].name
-        links.new(attribute.outputs["Color"], bsdf.inputs["Base Color"])
-    else:
-        bsdf.inputs["Base Color"].default_value = (0.8, 0.62, 0.52, 1)
-    if not obj.data.materials:
-        obj.data.materials.append(material)
-    return material
-
-
 # EEVEE's engine id is BLENDER_EEVEE up to 4.1, BLENDER_EEVEE_NEXT in 4.2-4.5 and BLENDER_EEVEE
 # again from 5.0: ask Blender which it takes rather than guess from the version number.
 EEVEE_ENGINE_IDS = ("BLENDER_EEVEE_NEXT", "BLENDER_EEVEE")
@@ -94,6 +76,8 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     bpy.context.view_layer.update()  # matrix_world must reflect the object's current transform
     centre, forward, up, height = face_frame(obj, binding, landmarks)
     if view == "three_quarter":
+        # Turn about a point inside the head, not on its nose: the face stays in the middle.
+        centre = centre - forward * THREE_QUARTER_PIVOT_DEPTH * height
         forward = (Matrix.Rotation(math.radians(35), 3, up) @ forward).normalized()
     elif view != "front":
         raise ValueError("unknown view %r (use front or three_quarter)" % view)
@@ -121,7 +105,7 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
         direction = (Matrix.Rotation(math.radians(pitch), 3, side) @ direction).normalized()
         light.location = centre + direction * distance
         _look_at(light, centre, up)
-    skin_material(obj)
+    skin_material(obj, max(obj.dimensions))
     world = scene.world or bpy.data.worlds.new("Hyojo world")
     scene.world = world
     world.color = (0.05, 0.05, 0.06)
@@ -148,8 +132,30 @@ def has_sound(scene):
     return any(s.type == "SOUND" for s in sequencer_strips(editor, nested=True))
 
 
-def render_movie(scene, path, frame_start, frame_end):
-    """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first."""
+class _FrameCounter:
+    """Calls progress(done, total) after each rendered frame, through a render_post handler that
+    is there only while one render runs."""
+
+    def __init__(self, progress, total):
+        self.progress, self.total, self.done = progress, total, 0
+
+    def __call__(self, *_args):
+        self.done += 1
+        self.progress(self.done, self.total)
+
+    def __enter__(self):
+        if self.progress is not None:
+            bpy.app.handlers.render_post.append(self)
+        return self
+
+    def __exit__(self, *_exc):
+        if self in bpy.app.handlers.render_post:
+            bpy.app.handlers.render_post.remove(self)
+
+
+def render_movie(scene, path, frame_start, frame_end, progress=None):
+    """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first;
+    progress(frames done, frames) after each frame."""
     path = os.path.abspath(path)
     scene.frame_start, scene.frame_end = int(frame_start), int(frame_end)
     settings = scene.render.image_settings
@@ -159,14 +165,15 @@ def render_movie(scene, path, frame_start, frame_end):
     scene.render.ffmpeg.constant_rate_factor = "MEDIUM"
     scene.render.ffmpeg.audio_codec = "AAC" if has_sound(scene) else "NONE"
     scene.render.use_file_extension = False
-    with replacing(path) as tmp:
+    with replacing(path) as tmp, _FrameCounter(progress, int(frame_end) - int(frame_start) + 1):
         scene.render.filepath = tmp
         bpy.ops.render.render(animation=True)
     return path
 
 
-def contact_sheet(scene, frames, path, columns=6, labels=None):
-    """One tile per frame (e.g. one per mora), rendered and tiled into one PNG."""
+def contact_sheet(scene, frames, path, columns=6, labels=None, progress=None):
+    """One tile per frame (e.g. one per mora), rendered and tiled into one PNG; progress(tiles
+    done, tiles) after each tile."""
     path = os.path.abspath(path)
     folder = tempfile.mkdtemp(prefix="hyojo-sheet-")
     settings = scene.render.image_settings
@@ -184,6 +191,8 @@ def contact_sheet(scene, frames, path, columns=6, labels=None):
                 scene.render.stamp_note_text = labels[k]
             scene.render.filepath = os.path.join(folder, "tile_%04d.png" % k)
             bpy.ops.render.render(write_still=True)
+            if progress is not None:
+                progress(k + 1, len(frames))
             image = bpy.data.images.load(scene.render.filepath)
             w, h = image.size
             tiles.append(np.array(image.pixels[:], np.float32).reshape(h, w, 4))

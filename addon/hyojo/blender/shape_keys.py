@@ -24,6 +24,14 @@ def basis_positions(obj):
     return co.reshape(-1, 3)
 
 
+def key_positions(obj, name):
+    """The vertex positions of one shape key."""
+    block = obj.data.shape_keys.key_blocks[name]
+    co = np.empty(3 * len(block.data), np.float32)
+    block.data.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
 def set_key_offset(obj, name, displacement, basis=None):
     basis = basis_positions(obj) if basis is None else basis
     block = obj.data.shape_keys.key_blocks[name]

@@ -1,9 +1,12 @@
 """Speech on the timeline: one Action per utterance on the Hyojo shape keys, placed as an NLA strip,
 and the voice as a sound strip. Replacing an utterance removes only Hyojo's own strips there."""
+import json
+
 import bpy
 import numpy as np
 
 UTTERANCE_TAG = "hyojo_utterance"
+MORAE_TAG = "hyojo_morae"   # on an utterance's Action, JSON: [[frame from the strip's start, kana], ...]
 TRACK_NAME = "Hyojo speech"
 # A keyed weight this close to 1 is a target, not a transition (keys are float32).
 FULL_WEIGHT = 0.999
@@ -36,6 +39,23 @@ def peak_frames(key):
             if max(fc.keyframe_points[k].co[1] for fc in fcurves) > FULL_WEIGHT:
                 frames.append(int(strip.frame_start + fcurves[0].keyframe_points[k].co[0]))
     return sorted(set(frames))
+
+
+def store_morae(strip, mora_frames):
+    """Keeps the utterance's (scene frame, kana) mouth targets on its Action, for its captions."""
+    # JSON: an ID property holds no list of strings
+    strip.action[MORAE_TAG] = json.dumps([[int(frame - strip.frame_start), str(kana)] for frame, kana in mora_frames],
+                                         ensure_ascii=False)
+
+
+def spoken_utterances(key):
+    """Each utterance on `key` as {label, start_frame, end_frame, mora_frames}, in time order."""
+    spoken = []
+    for _track, strip in utterance_strips(key):
+        morae = [(int(strip.frame_start + f), str(kana)) for f, kana in json.loads(strip.action.get(MORAE_TAG, "[]"))]
+        spoken.append({"label": str(strip.action[UTTERANCE_TAG]), "start_frame": int(strip.frame_start),
+                       "end_frame": int(strip.frame_end), "mora_frames": morae})
+    return sorted(spoken, key=lambda u: u["start_frame"])
 
 
 def remove_utterances(key, first_frame, last_frame):

@@ -21,6 +21,7 @@ from hyojo.core.atomic import replacing, write_text_atomically  # noqa: E402
 from hyojo.core.model.database import read_landmarks_json  # noqa: E402
 from hyojo.core.errors import HyojoError  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
+from hyojo.core.progress import RenderProgress  # noqa: E402
 
 
 def say(text):
@@ -73,7 +74,9 @@ def run(job):
     scene.frame_start, scene.frame_end = start, end
     api.setup_render(scene, obj, landmarks or template_landmarks_on(obj, model), view=job.get("view", "front"),
                      engine=job.get("engine", "EEVEE"), resolution=tuple(job.get("resolution", (960, 720))),
-                     fps=scene.render.fps, samples=int(job.get("samples", 16)))
+                     fps=scene.render.fps, samples=int(job.get("samples", 16)), captions=bool(job.get("captions")))
+    why = api.parts_missing_reason(obj)
+    say(why if why else "eyes, teeth, gums and tongue from the face pack, following the jaw")
     write_outputs(scene, job, ok, failed, start, end)
     return 3 if failed else 0
 
@@ -100,6 +103,23 @@ def animate(obj, job, start):
     return ok, len(results) - len(ok)
 
 
+def progress_lines(what):
+    """A progress(done, total) that says a line per frame or per few seconds: done, seconds a
+    frame, time left."""
+    state = {}
+
+    def progress(done, total):
+        counter = state.get("counter")
+        if counter is None or counter.total != total:
+            counter = state["counter"] = RenderProgress(total)
+        line = None
+        while counter.done < done:
+            line = counter.frame_done() or line
+        if line:
+            say("%s: %s" % (what, line))
+    return progress
+
+
 def write_outputs(scene, job, ok, failed, start, end):
     """The .blend, contact sheet, movie and JSON summary the job asks for."""
     if job.get("out"):
@@ -114,12 +134,13 @@ def write_outputs(scene, job, ok, failed, start, end):
         # One tile per mora (per held expression), labelled with its utterance.
         tiles = [(frame, "%s: %s" % (r["label"], kana)) for r in ok for frame, kana in r["mora_frames"]]
         path, count, grid = render.contact_sheet(scene, [f for f, _ in tiles], job["contact_sheet"],
-                                                 labels=[label for _, label in tiles])
+                                                 labels=[label for _, label in tiles],
+                                                 progress=progress_lines("contact sheet"))
         summary.update(contact_sheet=path, tiles=count, grid=list(grid))
         say("wrote %s (%d tiles)" % (path, count))
     if job.get("render"):
         say("rendering frames %d-%d" % (start, end))
-        summary["render"] = render.render_movie(scene, job["render"], start, end)
+        summary["render"] = render.render_movie(scene, job["render"], start, end, progress=progress_lines("clip"))
         say("wrote %s" % summary["render"])
     if job.get("summary"):
         write_text_atomically(job["summary"], json.dumps(summary, indent=1))

@@ -35,6 +35,8 @@ JA_JP = {
     "Render Contact Sheet": "コンタクトシートをレンダリング",
     "Movie": "動画",
     "Contact Sheet": "コンタクトシート",
+    "Captions": "字幕",
+    "No eyes or teeth: not the face pack's topology": "目と歯なし：フェイスパックのトポロジーではありません",
     "Engine": "エンジン",
     "View": "視点",
     "Source": "入力",

@@ -1,5 +1,6 @@
 """Render operators: set up the preset on the active face, render the clip, render a contact sheet."""
 from ... import api
+from ...core.progress import RenderProgress
 from ..common import FaceOperator, Progress, report_failure
 
 
@@ -7,7 +8,27 @@ def _render_settings(context):
     """The Render section's settings as hyojo.api.setup_render's keywords."""
     s = context.scene.hyojo_render
     return dict(view=s.view, engine=s.engine, resolution=(s.resolution_x, s.resolution_y),
-                fps=context.scene.render.fps, samples=s.samples)
+                fps=context.scene.render.fps, samples=s.samples, captions=s.captions)
+
+
+def _frames_progress(progress, what):
+    """A progress(done, total) of frames that drives Blender's progress bar and status text."""
+    counter = {}
+
+    def frames(done, total):
+        if counter.get("total") != total:
+            counter.update(total=total, line=RenderProgress(total))
+        line = counter["line"]
+        while line.done < done:
+            line.frame_done()
+        progress(line.fraction, "%s %s" % (what, line.text()))
+    return frames
+
+
+def _report_parts(operator, obj):
+    why = api.parts_missing_reason(obj)
+    if why:
+        operator.report({"INFO"}, why)
 
 
 class HYOJO_OT_setup_render(FaceOperator):
@@ -21,6 +42,7 @@ class HYOJO_OT_setup_render(FaceOperator):
             api.setup_render(context.scene, context.active_object, **_render_settings(context))
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
+        _report_parts(self, context.active_object)
         return {"FINISHED"}
 
 
@@ -30,11 +52,14 @@ class HYOJO_OT_render_clip(FaceOperator):
     bl_label = "Render Clip"
 
     def execute(self, context):
+        progress = Progress(context, "Hyojo: clip")
         try:
             path = api.render_clip(context.scene, context.active_object, context.scene.hyojo_render.movie_path,
-                                   **_render_settings(context))
+                                   progress=_frames_progress(progress, "frame"), **_render_settings(context))
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
+        finally:
+            progress.end()
         self.report({"INFO"}, "Wrote %s" % path)
         return {"FINISHED"}
 
@@ -49,6 +74,7 @@ class HYOJO_OT_render_contact_sheet(FaceOperator):
         try:
             path, tiles, _grid = api.render_contact_sheet(context.scene, context.active_object,
                                                           context.scene.hyojo_render.sheet_path,
+                                                          progress=_frames_progress(progress, "tile"),
                                                           **_render_settings(context))
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)

@@ -1,6 +1,7 @@
 """Sidebar section Render."""
 import bpy
 
+from ...blender.face_parts import has_pack_topology
 from ..common import SidebarPanel
 
 
@@ -17,8 +18,13 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.prop(s, "resolution_x")
         row.prop(s, "resolution_y")
-        layout.prop(s, "samples")
+        row = layout.row(align=True)
+        row.prop(s, "samples")
+        row.prop(s, "captions")
         layout.operator("hyojo.setup_render", icon="CAMERA_DATA")
+        obj = context.active_object
+        if obj is not None and obj.type == "MESH" and not has_pack_topology(obj):
+            layout.label(text="No eyes or teeth: not the face pack's topology", icon="INFO")
         layout.prop(s, "movie_path")
         layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
         layout.prop(s, "sheet_path")

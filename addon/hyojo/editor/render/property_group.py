@@ -12,5 +12,7 @@ class HyojoRenderSettings(bpy.types.PropertyGroup):
     resolution_x: bpy.props.IntProperty(name="Width", default=960, min=64, max=8192)
     resolution_y: bpy.props.IntProperty(name="Height", default=720, min=64, max=8192)
     samples: bpy.props.IntProperty(name="Samples", default=16, min=1, max=4096)
+    captions: bpy.props.BoolProperty(name="Captions", default=False,
+                                     description="Show the current word and mora at the bottom of the frame")
     movie_path: bpy.props.StringProperty(name="Movie", subtype="FILE_PATH", default="//hyojo_clip.mp4")
     sheet_path: bpy.props.StringProperty(name="Contact Sheet", subtype="FILE_PATH", default="//hyojo_sheet.png")

@@ -1,0 +1,181 @@
+"""hyojo.blender.face_parts on a face in the face pack's topology with the pack model's keys: one
+parts object, its keys driven by the face's without Python, the lower teeth never through the
+lips, the irises not hidden by the corneas; a mesh of another topology gets none."""
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+from blender_scene import key_positions  # noqa: E402
+
+FORWARD = np.array([0.0, 0.0, 1.0])  # the pack's frame, which the face's mesh coordinates are in
+
+
+@pytest.fixture(scope="module")
+def parts(pack_face, pack):
+    from hyojo.blender import face_parts
+    return face_parts.add_face_parts(pack_face, pack)
+
+
+def evaluated_positions(obj):
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    mesh = obj.evaluated_get(depsgraph).to_mesh()
+    co = np.empty(3 * len(mesh.vertices), np.float32)
+    mesh.vertices.foreach_get("co", co)
+    obj.evaluated_get(depsgraph).to_mesh_clear()
+    return co.reshape(-1, 3)
+
+
+def triangles(offsets, indices):
+    """Fan triangles (T, 3) of polygons (offsets, indices)."""
+    counts = np.diff(offsets)
+    polygon = np.repeat(np.arange(len(counts)), counts - 2)
+    k = np.arange(len(polygon)) - np.repeat(np.cumsum(counts - 2) - (counts - 2), counts - 2)
+    start = offsets[:-1][polygon]
+    return np.stack([indices[start], indices[start + k + 1], indices[start + k + 2]], 1)
+
+
+def points_in_front_of_skin(skin, tris, points, forward=FORWARD):
+    """How many `points` lie in front of the outer skin (`tris`: the face, not the mouth's inside),
+    seen along `forward` (+z, towards the camera): nothing of the skin ahead of the point, a
+    forward-facing triangle behind it. A tooth there shows over the lips, not through the mouth."""
+    low, high = points[:, :2].min(0), points[:, :2].max(0)
+    corners = skin[tris][..., :2]
+    tris = tris[((corners.max(1) >= low) & (corners.min(1) <= high)).all(1)]  # only those over the points
+    a, b, c = skin[tris[:, 0]], skin[tris[:, 1]], skin[tris[:, 2]]
+    facing = np.cross(b - a, c - a) @ forward > 0
+    # Barycentric coordinates of each point in each triangle's xy projection.
+    v0, v1 = (b - a)[:, :2], (c - a)[:, :2]
+    d = points[:, None, :2] - a[None, :, :2]
+    det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
+    ok = np.abs(det) > 1e-12
+    u = (d[..., 0] * v1[:, 1] - d[..., 1] * v1[:, 0]) / np.where(ok, det, 1)
+    v = (v0[:, 0] * d[..., 1] - v0[:, 1] * d[..., 0]) / np.where(ok, det, 1)
+    over = ok & (u >= 0) & (v >= 0) & (u + v <= 1)
+    depth = a[:, 2] + u * (b - a)[:, 2] + v * (c - a)[:, 2]
+    ahead = (over & (depth > points[:, None, 2])).any(1)
+    behind = (over & (depth <= points[:, None, 2]) & facing).any(1)
+    return int((behind & ~ahead).sum())
+
+
+def margin_behind_lips(skin, tris, points, step=0.05, limit=3.0):
+    """How far (cm) `points` can move towards the camera before one shows in front of the skin."""
+    for push in np.arange(0.0, limit + step, step):
+        if points_in_front_of_skin(skin, tris, points + push * FORWARD):
+            return push
+    return np.inf
+
+
+def crowns(points, region):
+    """The visible part of the teeth: the lower teeth's upper 45%, the upper teeth's lower 45% (the
+    rest are roots, in the gums)."""
+    y = points[:, 1]
+    low, high = y.min(), y.max()
+    return y > low + 0.55 * (high - low) if region == "teeth_lower" else y < high - 0.55 * (high - low)
+
+
+def test_one_parts_object_child_of_the_face_reused_on_a_rerun(pack_face, parts, pack):
+    from hyojo.blender import face_parts
+    again = face_parts.add_face_parts(pack_face, pack)
+    assert again == parts and parts.parent == pack_face and parts.name == "face eyes and teeth"
+    assert [o for o in bpy.data.objects if o.get(face_parts.OWNER)] == [parts]
+    assert len(parts.data.vertices) == pack.vertex_count - pack.skin_vertex_count
+    assert [m.name for m in parts.data.materials] == ["Hyojo eye socket", "Hyojo sclera", "Hyojo iris", "Hyojo teeth",
+                                                      "Hyojo gums and tongue"]
+    slots = np.empty(len(parts.data.polygons), np.int32)
+    parts.data.polygons.foreach_get("material_index", slots)
+    assert set(slots) == set(range(5))
+
+
+def test_every_expression_key_has_a_driven_parts_key_without_python(pack_face, parts):
+    from hyojo.blender.shape_keys import hyojo_key_names
+    names = hyojo_key_names(pack_face)
+    assert len(names) == 7 and hyojo_key_names(parts) == names
+    drivers = {d.data_path: d.driver for d in parts.data.shape_keys.animation_data.drivers}
+    for name in names:
+        driver = drivers['key_blocks["%s"].value' % name]
+        assert driver.type == "AVERAGE" and driver.is_valid
+        (variable,) = driver.variables
+        assert variable.type == "SINGLE_PROP" and variable.targets[0].id == pack_face.data.shape_keys
+
+
+def test_the_face_key_moves_the_lower_teeth_with_the_jaw(pack_face, parts):
+    upper, lower = parts_range(parts, "teeth_upper"), parts_range(parts, "teeth_lower")
+    rest = evaluated_positions(parts)
+    pack_face.data.shape_keys.key_blocks["a"].value = 1.0
+    try:
+        open_mouth = evaluated_positions(parts)
+    finally:
+        pack_face.data.shape_keys.key_blocks["a"].value = 0.0
+    drop = (rest[lower] - open_mouth[lower])[:, 1].mean()   # y is up
+    still = np.abs(rest[upper] - open_mouth[upper]).max()
+    assert drop > 0.3 and still < 0.5 * drop, (drop, still)  # cm: the jaw opens, the skull stays
+
+
+def parts_range(parts, region):
+    from hyojo.core.face_pack import load_face_pack
+    pack = load_face_pack()
+    first, end = pack.regions[region]
+    return slice(first - pack.skin_vertex_count, end - pack.skin_vertex_count)
+
+
+@pytest.mark.parametrize("key", ["a", "o", "e", "smile_open"])
+def test_the_teeth_never_come_through_the_lips(pack_face, parts, pack, key):
+    first, end = pack.regions["face"]
+    offsets, indices = pack.skin_faces()
+    tris = triangles(offsets, indices)
+    tris = tris[(tris < end).all(1) & (tris >= first).all(1)]
+    skin = key_positions(pack_face, key).astype(np.float64)
+    rest = key_positions(parts, "Basis")
+    moved = key_positions(parts, key).astype(np.float64)
+    for region in ("teeth_lower", "teeth_upper"):
+        teeth = moved[parts_range(parts, region)][crowns(rest[parts_range(parts, region)], region)]
+        margin = margin_behind_lips(skin, tris, teeth)
+        # Behind the lips by a millimetre at least, and the measure finds the lips (it can fail).
+        assert 0.1 <= margin < 3.0, (region, margin)
+
+
+def test_the_iris_is_seen_through_the_open_cornea(pack_face, parts, pack):
+    from mathutils import Vector
+    from mathutils.bvhtree import BVHTree
+    from hyojo.blender.face_parts import PUPIL_DEGREES
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    parts_tree = BVHTree.FromObject(parts, depsgraph)
+    skin_tree = BVHTree.FromObject(pack_face, depsgraph)
+    colours = np.empty(4 * len(parts.data.vertices), np.float32)
+    parts.data.color_attributes["Hyojo parts colour"].data.foreach_get("color", colours)
+    colours = colours.reshape(-1, 4)
+    positions = evaluated_positions(parts).astype(np.float64)
+    for side in ("left", "right"):
+        centre = positions[parts_range(parts, "iris_" + side)].mean(0)
+        for tilt in (0.0, 0.5 * np.tan(np.radians(PUPIL_DEGREES)), 2.0 * np.tan(np.radians(PUPIL_DEGREES))):
+            start = Vector(centre + 10 * FORWARD + np.array([tilt * 10, 0, 0]))
+            direction = Vector(-FORWARD)
+            hit, _normal, polygon, distance = parts_tree.ray_cast(start, direction)
+            assert hit is not None, side
+            assert parts.data.materials[parts.data.polygons[polygon].material_index].name == "Hyojo iris", side
+            skin_hit = skin_tree.ray_cast(start, direction)
+            assert skin_hit[0] is None or skin_hit[3] > distance, "the eyelids cover the %s iris" % side
+            brightness = colours[list(parts.data.polygons[polygon].vertices), :3].mean()
+            if tilt == 0.0:
+                assert brightness < 0.05, "the %s pupil is not dark" % side
+            else:
+                assert tilt < 0.2 or brightness > 0.05, "the %s iris around the pupil is dark" % side
+
+
+def test_a_mesh_of_another_topology_gets_no_parts(addon, pack):
+    import hyojo.api as api
+    from blender_scene import face_object  # noqa: F401
+    from pack_faces import pack_face_object
+    import bmesh
+    obj = pack_face_object(pack, name="artist")
+    bm = bmesh.new()
+    bm.from_mesh(obj.data)
+    bmesh.ops.triangulate(bm, faces=bm.faces[:40])
+    bmesh.ops.subdivide_edges(bm, edges=bm.edges[:30], cuts=1)
+    bm.to_mesh(obj.data)
+    bm.free()
+    assert api.add_face_parts(obj) is None
+    assert not [c for c in obj.children]
+    why = api.parts_missing_reason(obj)
+    assert "artist" in why and str(len(obj.data.vertices)) in why and "13294" in why
