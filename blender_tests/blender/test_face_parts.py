@@ -144,23 +144,23 @@ def test_the_iris_is_seen_through_the_open_cornea(pack_face, parts, pack):
     skin_tree = BVHTree.FromObject(pack_face, depsgraph)
     colours = np.empty(4 * len(parts.data.vertices), np.float32)
     parts.data.color_attributes["Hyojo parts colour"].data.foreach_get("color", colours)
-    colours = colours.reshape(-1, 4)
+    colours = colours.reshape(-1, 4)[:, :3]
     positions = evaluated_positions(parts).astype(np.float64)
     for side in ("left", "right"):
-        centre = positions[parts_range(parts, "iris_" + side)].mean(0)
-        for tilt in (0.0, 0.5 * np.tan(np.radians(PUPIL_DEGREES)), 2.0 * np.tan(np.radians(PUPIL_DEGREES))):
-            start = Vector(centre + 10 * FORWARD + np.array([tilt * 10, 0, 0]))
-            direction = Vector(-FORWARD)
-            hit, _normal, polygon, distance = parts_tree.ray_cast(start, direction)
+        iris = parts_range(parts, "iris_" + side)
+        centre = positions[iris].mean(0)
+        # Rays towards the eye from in front: on its axis (through the pupil, onto the dark inside of
+        # the ball) and 18 degrees off it (the iris).
+        for off_axis, dark in ((0.0, True), (np.sin(np.radians(2 * PUPIL_DEGREES)), False)):
+            start = Vector(centre + 10 * FORWARD + np.array([off_axis, 0, 0]))
+            hit, _normal, polygon, distance = parts_tree.ray_cast(start, Vector(-FORWARD))
             assert hit is not None, side
             assert parts.data.materials[parts.data.polygons[polygon].material_index].name == "Hyojo iris", side
-            skin_hit = skin_tree.ray_cast(start, direction)
+            skin_hit = skin_tree.ray_cast(start, Vector(-FORWARD))
             assert skin_hit[0] is None or skin_hit[3] > distance, "the eyelids cover the %s iris" % side
-            brightness = colours[list(parts.data.polygons[polygon].vertices), :3].mean()
-            if tilt == 0.0:
-                assert brightness < 0.05, "the %s pupil is not dark" % side
-            else:
-                assert tilt < 0.2 or brightness > 0.05, "the %s iris around the pupil is dark" % side
+            nearest = iris.start + np.argmin(np.linalg.norm(positions[iris] - np.array(hit), axis=1))
+            brightness = colours[nearest].mean()
+            assert (brightness < 0.05) if dark else (0.05 < brightness < 0.5), (side, off_axis, brightness)
 
 
 def test_a_mesh_of_another_topology_gets_no_parts(addon, pack):

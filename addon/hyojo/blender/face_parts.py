@@ -62,7 +62,7 @@ def _eye_angles(parts, side):
 
 def _colours(parts):
     """RGB per parts vertex; only the iris material reads it: pupil, iris (lighter near the pupil),
-    a darker rim, and the white of the eye on the rest of the inner ball."""
+    a darker rim, the white of the eye under the sclera, and the dark inside seen through the pupil."""
     rgb = np.ones((len(parts.vertices), 3), np.float32)
     for side in ("left", "right"):
         first, end = parts.regions["iris_" + side]
@@ -71,8 +71,9 @@ def _colours(parts):
         iris = (1 - t) * np.array(IRIS_INNER) + t * np.array(IRIS_OUTER)
         rim = np.clip((angle - LIMBUS_DEGREES) / (IRIS_DEGREES - LIMBUS_DEGREES), 0, 1)
         iris = (1 - rim) * iris + rim * np.array(LIMBUS_COLOUR)
-        rgb[first:end] = np.where(angle < PUPIL_DEGREES, PUPIL_COLOUR, np.where(angle < IRIS_DEGREES, iris,
-                                                                               WHITE_OF_EYE))
+        # The pupil is a hole onto the ball's back half: both dark.
+        dark = (angle < PUPIL_DEGREES) | (angle > 90)
+        rgb[first:end] = np.where(dark, PUPIL_COLOUR, np.where(angle < IRIS_DEGREES, iris, WHITE_OF_EYE))
     return rgb
 
 
