@@ -54,7 +54,8 @@ def clip(tmp_path_factory):
     r = run("animate", "--model", str(tmp / "m.hyojo"), "--face", str(tmp / "db" / "new_faces" / "s004.obj"),
             "--text", "あまい", "--wav", str(wav), "--render", str(tmp / "clip.mp4"),
             "--contact-sheet", str(tmp / "sheet.png"), "--out", str(tmp / "scene.blend"),
-            "--resolution", "160x120", "--samples", "4")
+            "--resolution", "160x120", "--samples", "4", "--captions")
+    (tmp / "animate.log").write_text(r.stderr, encoding="utf-8")
     return tmp, json.loads(r.stdout)
 
 
@@ -102,3 +103,13 @@ def test_one_clip_per_script_line_and_failures_named(clip):
     assert [f["line"] for f in result["failed"]] == [2] and "frown" in result["failed"][0]["error"]
     assert sorted(os.listdir(tmp / "clips")) == ["001.blend", "003.blend"]
     assert "line 2 failed" in r.stderr
+
+
+def test_rendering_says_frames_done_seconds_a_frame_and_time_left(clip):
+    tmp, summary = clip
+    log = (tmp / "animate.log").read_text(encoding="utf-8")
+    first, last = summary["frames"]
+    frames = last - first + 1
+    assert "animate: clip: frame 1/%d, " % frames in log and "animate: clip: frame %d/%d, " % (frames, frames) in log
+    assert " s a frame, " in log and " left" in log
+    assert "animate: contact sheet: frame 3/3, " in log
