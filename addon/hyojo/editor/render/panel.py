@@ -2,7 +2,15 @@
 import bpy
 
 from ...blender.face_parts import has_pack_topology
+from ...core.errors import HyojoError
 from ..common import SidebarPanel
+
+
+def _in_pack_topology(obj):
+    try:
+        return has_pack_topology(obj)
+    except HyojoError:  # a damaged pack: the operators say so when used, the panel just draws
+        return True
 
 
 class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
@@ -23,7 +31,7 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         row.prop(s, "captions")
         layout.operator("hyojo.setup_render", icon="CAMERA_DATA")
         obj = context.active_object
-        if obj is not None and obj.type == "MESH" and not has_pack_topology(obj):
+        if obj is not None and obj.type == "MESH" and not _in_pack_topology(obj):
             layout.label(text="No eyes or teeth: not the face pack's topology", icon="INFO")
         layout.prop(s, "movie_path")
         layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
