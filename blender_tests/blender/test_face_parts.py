@@ -1,4 +1,4 @@
-"""hyojo.blender.face_parts on a face in the face pack's topology with the pack model's keys: one
+"""hyojo.blender.face_parts on a face in the face pack's topology with the model's keys: one
 parts object, its keys driven by the face's without Python, the lower teeth never through the
 lips, the irises not hidden by the corneas; a mesh of another topology gets none."""
 import numpy as np
@@ -6,15 +6,21 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
+
+@pytest.fixture(scope="module")
+def pack():
+    from hyojo.core.face_pack import load_face_pack
+    return load_face_pack()
+
 from blender_scene import key_positions  # noqa: E402
 
 FORWARD = np.array([0.0, 0.0, 1.0])  # the pack's frame, which the face's mesh coordinates are in
 
 
 @pytest.fixture(scope="module")
-def parts(pack_face, pack):
+def parts(keyed_face, pack):
     from hyojo.blender import face_parts
-    return face_parts.add_face_parts(pack_face, pack)
+    return face_parts.add_face_parts(keyed_face, pack)
 
 
 def evaluated_positions(obj):
@@ -74,10 +80,10 @@ def crowns(points, region):
     return y > low + 0.55 * (high - low) if region == "teeth_lower" else y < high - 0.55 * (high - low)
 
 
-def test_one_parts_object_child_of_the_face_reused_on_a_rerun(pack_face, parts, pack):
+def test_one_parts_object_child_of_the_face_reused_on_a_rerun(keyed_face, parts, pack):
     from hyojo.blender import face_parts
-    again = face_parts.add_face_parts(pack_face, pack)
-    assert again == parts and parts.parent == pack_face and parts.name == "face eyes and teeth"
+    again = face_parts.add_face_parts(keyed_face, pack)
+    assert again == parts and parts.parent == keyed_face and parts.name == "face eyes and teeth"
     assert [o for o in bpy.data.objects if o.get(face_parts.OWNER)] == [parts]
     assert len(parts.data.vertices) == pack.vertex_count - pack.skin_vertex_count
     assert [m.name for m in parts.data.materials] == ["Hyojo eye socket", "Hyojo sclera", "Hyojo iris", "Hyojo teeth",
@@ -87,26 +93,26 @@ def test_one_parts_object_child_of_the_face_reused_on_a_rerun(pack_face, parts, 
     assert set(slots) == set(range(5))
 
 
-def test_every_expression_key_has_a_driven_parts_key_without_python(pack_face, parts):
+def test_every_expression_key_has_a_driven_parts_key_without_python(keyed_face, parts):
     from hyojo.blender.shape_keys import hyojo_key_names
-    names = hyojo_key_names(pack_face)
+    names = hyojo_key_names(keyed_face)
     assert len(names) == 7 and hyojo_key_names(parts) == names
     drivers = {d.data_path: d.driver for d in parts.data.shape_keys.animation_data.drivers}
     for name in names:
         driver = drivers['key_blocks["%s"].value' % name]
         assert driver.type == "AVERAGE" and driver.is_valid
         (variable,) = driver.variables
-        assert variable.type == "SINGLE_PROP" and variable.targets[0].id == pack_face.data.shape_keys
+        assert variable.type == "SINGLE_PROP" and variable.targets[0].id == keyed_face.data.shape_keys
 
 
-def test_the_face_key_moves_the_lower_teeth_with_the_jaw(pack_face, parts):
+def test_the_face_key_moves_the_lower_teeth_with_the_jaw(keyed_face, parts):
     upper, lower = parts_range(parts, "teeth_upper"), parts_range(parts, "teeth_lower")
     rest = evaluated_positions(parts)
-    pack_face.data.shape_keys.key_blocks["a"].value = 1.0
+    keyed_face.data.shape_keys.key_blocks["a"].value = 1.0
     try:
         open_mouth = evaluated_positions(parts)
     finally:
-        pack_face.data.shape_keys.key_blocks["a"].value = 0.0
+        keyed_face.data.shape_keys.key_blocks["a"].value = 0.0
     drop = (rest[lower] - open_mouth[lower])[:, 1].mean()   # y is up
     still = np.abs(rest[upper] - open_mouth[upper]).max()
     assert drop > 0.3 and still < 0.5 * drop, (drop, still)  # cm: the jaw opens, the skull stays
@@ -119,29 +125,31 @@ def parts_range(parts, region):
     return slice(first - pack.skin_vertex_count, end - pack.skin_vertex_count)
 
 
-@pytest.mark.parametrize("key", ["a", "o", "e", "smile_open"])
-def test_the_teeth_never_come_through_the_lips(pack_face, parts, pack, key):
+# In the open smile the upper lip rises off the upper teeth: only the lower teeth are checked there.
+@pytest.mark.parametrize("key, regions", [("a", ("teeth_lower", "teeth_upper")), ("o", ("teeth_lower", "teeth_upper")),
+                                          ("e", ("teeth_lower", "teeth_upper")), ("smile_open", ("teeth_lower",))])
+def test_the_teeth_never_come_through_the_lips(keyed_face, parts, pack, key, regions):
     first, end = pack.regions["face"]
     offsets, indices = pack.skin_faces()
     tris = triangles(offsets, indices)
     tris = tris[(tris < end).all(1) & (tris >= first).all(1)]
-    skin = key_positions(pack_face, key).astype(np.float64)
+    skin = key_positions(keyed_face, key).astype(np.float64)
     rest = key_positions(parts, "Basis")
     moved = key_positions(parts, key).astype(np.float64)
-    for region in ("teeth_lower", "teeth_upper"):
+    for region in regions:
         teeth = moved[parts_range(parts, region)][crowns(rest[parts_range(parts, region)], region)]
         margin = margin_behind_lips(skin, tris, teeth)
         # Behind the lips by a millimetre at least, and the measure finds the lips (it can fail).
         assert 0.1 <= margin < 3.0, (region, margin)
 
 
-def test_the_iris_is_seen_through_the_open_cornea(pack_face, parts, pack):
+def test_the_iris_is_seen_through_the_open_cornea(keyed_face, parts, pack):
     from mathutils import Vector
     from mathutils.bvhtree import BVHTree
     from hyojo.blender.face_parts import PUPIL_DEGREES
     depsgraph = bpy.context.evaluated_depsgraph_get()
     parts_tree = BVHTree.FromObject(parts, depsgraph)
-    skin_tree = BVHTree.FromObject(pack_face, depsgraph)
+    skin_tree = BVHTree.FromObject(keyed_face, depsgraph)
     colours = np.empty(4 * len(parts.data.vertices), np.float32)
     parts.data.color_attributes["Hyojo parts colour"].data.foreach_get("color", colours)
     colours = colours.reshape(-1, 4)[:, :3]
@@ -163,19 +171,11 @@ def test_the_iris_is_seen_through_the_open_cornea(pack_face, parts, pack):
             assert (brightness < 0.05) if dark else (0.05 < brightness < 0.5), (side, off_axis, brightness)
 
 
-def test_a_mesh_of_another_topology_gets_no_parts(addon, pack):
+def test_a_mesh_of_another_topology_gets_no_parts(scene, mesh_db):
     import hyojo.api as api
-    from blender_scene import face_object  # noqa: F401
-    from pack_faces import pack_face_object
-    import bmesh
-    obj = pack_face_object(pack, name="artist")
-    bm = bmesh.new()
-    bm.from_mesh(obj.data)
-    bmesh.ops.triangulate(bm, faces=bm.faces[:40])
-    bmesh.ops.subdivide_edges(bm, edges=bm.edges[:30], cuts=1)
-    bm.to_mesh(obj.data)
-    bm.free()
+    from blender_scene import face_object
+    obj = face_object(mesh_db, name="artist", remesh=True)
     assert api.add_face_parts(obj) is None
-    assert not [c for c in obj.children]
+    assert not list(obj.children)
     why = api.parts_missing_reason(obj)
     assert "artist" in why and str(len(obj.data.vertices)) in why and "13294" in why

@@ -9,11 +9,17 @@ bpy = pytest.importorskip("bpy")
 
 
 @pytest.fixture(scope="module")
-def speaking_face(pack_face):
+def pack():
+    from hyojo.core.face_pack import load_face_pack
+    return load_face_pack()
+
+
+@pytest.fixture(scope="module")
+def speaking_face(keyed_face):
     import hyojo.api as api
-    bpy.context.view_layer.objects.active = pack_face
-    result = api.animate_text(pack_face, "あまい", start_frame=1)
-    return pack_face, result
+    bpy.context.view_layer.objects.active = keyed_face
+    result = api.animate_text(keyed_face, "あまい", start_frame=1)
+    return keyed_face, result
 
 
 def projected(scene, obj, points):
