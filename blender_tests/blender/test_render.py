@@ -98,5 +98,5 @@ def test_a_clip_reports_every_frame_it_renders(speaking_face, tmp_path):
     api.render_clip(scene, face, str(tmp_path / "clip.mp4"), progress=lambda done, total: calls.append((done, total)),
                     engine="WORKBENCH", resolution=(64, 48), samples=1, parts=False)
     total = calls[-1][1]
-    assert calls == [(k, total) for k in range(1, total + 1)] and total > 3
+    assert calls == [(k, total) for k in range(0, total + 1)] and total > 3
     assert (tmp_path / "clip.mp4").stat().st_size > 1000

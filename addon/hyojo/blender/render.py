@@ -133,8 +133,8 @@ def has_sound(scene):
 
 
 class _FrameCounter:
-    """Calls progress(done, total) after each rendered frame, through a render_post handler that
-    is there only while one render runs."""
+    """Calls progress(0, total) as a render starts and progress(done, total) after each frame,
+    through a render_post handler that is there only while one render runs."""
 
     def __init__(self, progress, total):
         self.progress, self.total, self.done = progress, total, 0
@@ -145,6 +145,7 @@ class _FrameCounter:
 
     def __enter__(self):
         if self.progress is not None:
+            self.progress(0, self.total)  # the clock starts now, not after the first frame
             bpy.app.handlers.render_post.append(self)
         return self
 
@@ -155,7 +156,7 @@ class _FrameCounter:
 
 def render_movie(scene, path, frame_start, frame_end, progress=None):
     """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first;
-    progress(frames done, frames) after each frame."""
+    progress(0, frames) first, then progress(frames done, frames) after each frame."""
     path = os.path.abspath(path)
     scene.frame_start, scene.frame_end = int(frame_start), int(frame_end)
     settings = scene.render.image_settings
@@ -172,8 +173,8 @@ def render_movie(scene, path, frame_start, frame_end, progress=None):
 
 
 def contact_sheet(scene, frames, path, columns=6, labels=None, progress=None):
-    """One tile per frame (e.g. one per mora), rendered and tiled into one PNG; progress(tiles
-    done, tiles) after each tile."""
+    """One tile per frame (e.g. one per mora), rendered and tiled into one PNG; progress(0, tiles)
+    first, then progress(tiles done, tiles) after each tile."""
     path = os.path.abspath(path)
     folder = tempfile.mkdtemp(prefix="hyojo-sheet-")
     settings = scene.render.image_settings
@@ -184,6 +185,8 @@ def contact_sheet(scene, frames, path, columns=6, labels=None, progress=None):
     for flag in ("date", "time", "render_time", "frame", "scene", "camera", "lens", "filename", "memory"):
         setattr(scene.render, "use_stamp_" + flag, flag == "frame")
     tiles = []
+    if progress is not None:
+        progress(0, len(frames))
     try:
         for k, frame in enumerate(frames):
             scene.frame_set(int(frame))

@@ -110,7 +110,7 @@ def progress_lines(what):
 
     def progress(done, total):
         counter = state.get("counter")
-        if counter is None or counter.total != total:
+        if counter is None or done == 0:  # a render starts: its clock starts
             counter = state["counter"] = RenderProgress(total)
         line = None
         while counter.done < done:

@@ -16,8 +16,8 @@ def _frames_progress(progress, what):
     counter = {}
 
     def frames(done, total):
-        if counter.get("total") != total:
-            counter.update(total=total, line=RenderProgress(total))
+        if "line" not in counter or done == 0:  # a render starts: its clock starts
+            counter.update(line=RenderProgress(total))
         line = counter["line"]
         while line.done < done:
             line.frame_done()
