@@ -3,7 +3,6 @@ ICT-FaceKit's corpus) that it is the corpus's data within the stated loss."""
 import os
 import shutil
 import subprocess
-import sys
 import zipfile
 
 import numpy as np
@@ -120,7 +119,7 @@ def test_the_pack_is_the_corpus_within_the_stated_loss():
 def test_make_face_pack_remakes_the_committed_pack(tmp_path):
     corpus = needs_ict_corpus()
     out = tmp_path / "remade.npz"
-    run = subprocess.run([sys.executable, os.path.join(REPO, "bin", "make-face-pack"), "--corpus", corpus,
+    run = subprocess.run(["/usr/bin/python3", os.path.join(REPO, "bin", "make-face-pack"), "--corpus", corpus,
                           "--out", str(out)], capture_output=True, text=True, check=True)
     assert "60 identity modes" in run.stdout and "| random person" in run.stdout
     remade, committed = load_face_pack(out), load_face_pack()
