@@ -3,7 +3,7 @@ import json
 import sys
 
 from .core.errors import HyojoError
-from .cli_types import number
+from . import cli_types
 
 HELP = "read Japanese text into morae with vowels, closure flags and timing (JSON)"
 
@@ -27,16 +27,16 @@ def add_parser(subparsers):
     p.add_argument("--dictionary", choices=sorted(BY_NAME), default=None,
                    help="MeCab dictionary (default: the first installed of %s)"
                         % ", ".join(d.name for d in DICTIONARIES))
-    p.add_argument("--rate", type=number(above=0, maximum=100), default=None,
+    p.add_argument("--rate", type=cli_types.number(above=0, maximum=100), default=None,
                    help="morae per second for planned timing (default %g)" % MORAE_PER_SECOND_DEFAULT)
-    p.add_argument("--fps", type=number(above=0, maximum=240), default=24.0, help="frames per second (default 24)")
+    p.add_argument("--fps", type=cli_types.number(above=0, maximum=240), default=24.0, help="frames per second (default 24)")
     source = p.add_mutually_exclusive_group()
     source.add_argument("--voicevox", metavar="Q.json", help="take timing from a VOICEVOX audio_query JSON file")
     source.add_argument("--lab", metavar="L.lab", help="take timing from a phoneme label file (seconds or 100 ns)")
     source.add_argument("--audio", metavar="LINE.wav",
                         help="find TEXT's morae in a recording of it (aligned to espeak-ng saying TEXT); "
                              "refused when the recording does not match")
-    p.add_argument("--min-confidence", type=number(minimum=0, maximum=1), default=None,
+    p.add_argument("--min-confidence", type=cli_types.number(minimum=0, maximum=1), default=None,
                    help="with --audio: refuse a worse match of recording and text (default 0.26)")
     p.add_argument("--lab-units", choices=("auto", "seconds", "100ns"), default="auto",
                    help="time units of --lab (default: detect)")

@@ -36,6 +36,8 @@ JA_JP = {
     "Movie": "動画",
     "Contact Sheet": "コンタクトシート",
     "Export glTF": "glTFを書き出し",
+    "Captions": "字幕",
+    "No eyes or teeth: not the face pack's topology": "目と歯なし：フェイスパックのトポロジーではありません",
     "Engine": "エンジン",
     "View": "視点",
     "Source": "入力",
