@@ -54,7 +54,7 @@ demo: build
 	bin/hyojo sample-db --out out/demo/db --subjects 8 --new-faces 1
 	bin/hyojo build-model --db out/demo/db --out out/demo/model.hyojo
 	bin/hyojo animate --model out/demo/model.hyojo --face out/demo/db/new_faces/s008.obj \
-	  --script docs/examples/paper_words.txt --voice espeak --resolution 640x480 --samples 4 --captions \
+	  --script docs/examples/paper_words.txt --voice espeak --resolution 640x480 --samples 2 --captions \
 	  --out out/demo.blend --contact-sheet out/demo_contact_sheet.png --render out/demo.mp4
 	@echo "demo: wrote out/demo.mp4, out/demo_contact_sheet.png and out/demo.blend"
 
