@@ -142,3 +142,23 @@ TEST(MeshIo, FilesCutShortAreRefusedByTheirCounts) {
   const std::string message = mesh_error("bad_face.obj", obj);
   EXPECT_NE(message.find("bad_face.obj"), std::string::npos) << message;
 }
+
+TEST(MeshIo, ObjFaceCornersAreCheckedBeforeOpenMeshSeesThem) {
+  // Found by `make fuzz`: a face line with no readable corner fails an assertion inside OpenMesh's
+  // OBJ reader, which aborts the whole process.
+  const std::string no_corner = "v 0 0 0\nv 1 0 0\nv 1 1 0.5\nvt 0 0\nf /31i a2n 1 0 0\n";
+  std::string message = mesh_error("no_corner.obj", no_corner);
+  EXPECT_NE(message.find("no_corner.obj: line 5: face corner '/31i' is not a vertex number"), std::string::npos)
+      << message;
+  message = mesh_error("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
+  EXPECT_NE(message.find("face corner '0' is not a vertex number"), std::string::npos) << message;
+  message = mesh_error("past_end.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  EXPECT_NE(message.find("a face uses vertex 9 but the file has 3 vertices"), std::string::npos) << message;
+  message = mesh_error("two_corners.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n");
+  EXPECT_NE(message.find("a face needs at least 3 corners, this has 2"), std::string::npos) << message;
+  // Relative and slash forms still read.
+  const std::string path = temp_path("forms.obj");
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nf 1/1 2/1 3/1\nf -3//1 -2 -1\n";
+  const Mesh mesh = read_mesh(path);
+  EXPECT_EQ(mesh.face_offsets.size(), 3u);
+}

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "hyojo/atomic_file.hpp"
@@ -118,31 +119,57 @@ void silence_openmesh() {
 }
 
 // OpenMesh's OBJ parser silently skips a "v" line it cannot read (e.g. "v nan 0 0"), which would
-// shift every later vertex, and an "f" line it cannot read; counting the lines catches both.
+// shift every later vertex, and an "f" line it cannot read; counting the lines catches both. Face
+// corners are checked here, before OpenMesh sees the file: a face with no readable corner
+// ("f /3 a") fails an assertion inside OpenMesh's reader and aborts the process (Blender too).
 struct ObjLineCounts {
   long vertices = 0, faces = 0;
 };
+
+// A face corner "v", "v/vt", "v//vn" or "v/vt/vn": the vertex number, 0 when it is not one.
+long long corner_vertex(const std::string& token) {
+  size_t i = 0;
+  const bool negative = i < token.size() && token[i] == '-';
+  if (negative) ++i;
+  if (i >= token.size() || !std::isdigit(static_cast<unsigned char>(token[i]))) return 0;
+  long long value = 0;
+  for (; i < token.size() && std::isdigit(static_cast<unsigned char>(token[i])); ++i)
+    value = std::min<long long>(value * 10 + (token[i] - '0'), 1LL << 40);
+  if (i < token.size() && token[i] != '/') return 0;
+  return negative ? -value : value;
+}
+
 ObjLineCounts count_obj_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   ObjLineCounts counts;
-  int column = 0;     // characters seen on the current line
-  char first = 0;     // the line's first character
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    for (std::streamsize i = 0, n = in.gcount(); i < n; ++i) {
-      const char c = buffer[i];
-      if (c == '\n') {
-        column = 0;
-        continue;
+  std::string line;
+  long long number = 0, highest = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
+    if (line[0] == 'v') {
+      ++counts.vertices;
+    } else if (line[0] == 'f') {
+      ++counts.faces;
+      std::istringstream corners(line.substr(2));
+      std::string token;
+      int count = 0;
+      while (corners >> token) {
+        const long long v = corner_vertex(token);
+        if (v == 0 || (v < 0 && -v > counts.vertices))
+          throw Error(path + ": line " + std::to_string(number) + ": face corner '" + token +
+                      "' is not a vertex number (OBJ counts vertices from 1)");
+        highest = std::max(highest, v);
+        ++count;
       }
-      if (column == 0) first = c;
-      else if (column == 1 && (c == ' ' || c == '\t')) {
-        if (first == 'v') ++counts.vertices;
-        else if (first == 'f') ++counts.faces;
-      }
-      ++column;
+      if (count < 3)
+        throw Error(path + ": line " + std::to_string(number) + ": a face needs at least 3 corners, this has " +
+                    std::to_string(count));
     }
   }
+  if (highest > counts.vertices)
+    throw Error(path + ": a face uses vertex " + std::to_string(highest) + " but the file has " +
+                std::to_string(counts.vertices) + " vertices");
   return counts;
 }
 
@@ -211,7 +238,9 @@ Mesh read_mesh(const std::string& path) {
   const uint64_t size = std::filesystem::file_size(path, ec);
   if (ec || size == 0) throw Error(path + ": file is empty");
   PlyHeader ply;
+  ObjLineCounts obj_lines;
   if (ext == ".ply") ply = check_ply_file(path, size);
+  else obj_lines = count_obj_lines(path);
 
   FlatImporter importer;
   OM::IO::Options options = OM::IO::Options::VertexColor;
@@ -226,7 +255,7 @@ Mesh read_mesh(const std::string& path) {
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");
   if (ext == ".obj") {
-    const ObjLineCounts lines = count_obj_lines(path);
+    const ObjLineCounts& lines = obj_lines;
     if (lines.vertices != n)
       throw Error(path + ": " + std::to_string(lines.vertices) + " vertex lines but only " + std::to_string(n) +
                   " could be read: a coordinate is NaN, infinite or not a number");
