@@ -23,7 +23,7 @@ VALIDATOR = os.path.join(REPO, "bin", "validate-gltf")
 def sample(addon, tmp_path_factory):
     """(model, new face path) from the built-in sample database: runs without ../shared."""
     from hyojo import api
-    from hyojo.core.sample.sample_faces import write_sample_database
+    from hyojo.core.sample.sample_database import write_sample_database
     db = str(tmp_path_factory.mktemp("sample") / "db")
     write_sample_database(db, subjects=4, extra_faces=1)
     return api.build_model(db), os.path.join(db, "new_faces", "s004.obj")
@@ -145,7 +145,7 @@ def test_cli_exports_a_saved_clip(sample, tmp_path):
     assert obj.name == "face"
     r = subprocess.run([os.path.join(REPO, "bin", "hyojo"), "export", "--blend", blend, "--out", out,
                         "--object", "nobody"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2 and "no object named nobody" in r.stderr
+    assert r.returncode == 1 and "no object named nobody" in r.stderr
 
 
 def test_animate_export_writes_the_clip_as_gltf(sample, tmp_path):

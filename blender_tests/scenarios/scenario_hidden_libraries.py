@@ -25,7 +25,7 @@ try:
     from hyojo import api, native
     from hyojo.blender import mesh_arrays
     from hyojo.core.meshio import read_mesh
-    from hyojo.core.sample.sample_faces import write_sample_database
+    from hyojo.core.sample.sample_database import write_sample_database
     result["package_file"] = hyojo.__file__
     result["native_file"] = native.load().__file__
     db = os.path.join(work, "db")
