@@ -46,7 +46,7 @@ def test_voice_then_the_same_wav_as_a_recording(face):
     assert len(aligned["mora_frames"]) == len(spoken["mora_frames"])
     assert max(abs(a - b) for a, b in zip(aligned["mora_frames"], spoken["mora_frames"])) <= 1
     r = run("animate", *model, "--text", "しんかんせんのきっぷをかいました", "--audio", str(wav),
-            "--out", str(tmp / "wrong.blend"), code=2)
+            "--out", str(tmp / "wrong.blend"), code=1)
     assert "does not match the text" in r.stderr or "cannot be the same line" in r.stderr
     assert not (tmp / "wrong.blend").exists()
 
