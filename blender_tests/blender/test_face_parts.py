@@ -41,6 +41,13 @@ def triangles(offsets, indices):
     return np.stack([indices[start], indices[start + k + 1], indices[start + k + 2]], 1)
 
 
+def face_region_triangles(pack):
+    """The skin's face-region triangles: the outer face, without the mouth's inside or the head."""
+    first, end = pack.regions["face"]
+    tris = triangles(*pack.skin_faces())
+    return tris[(tris < end).all(1) & (tris >= first).all(1)]
+
+
 def points_in_front_of_skin(skin, tris, points, forward=FORWARD):
     """How many `points` lie in front of the outer skin (`tris`: the face, not the mouth's inside),
     seen along `forward` (+z, towards the camera): nothing of the skin ahead of the point, a
@@ -129,10 +136,7 @@ def parts_range(parts, region):
 @pytest.mark.parametrize("key, regions", [("a", ("teeth_lower", "teeth_upper")), ("o", ("teeth_lower", "teeth_upper")),
                                           ("e", ("teeth_lower", "teeth_upper")), ("smile_open", ("teeth_lower",))])
 def test_the_teeth_never_come_through_the_lips(keyed_face, parts, pack, key, regions):
-    first, end = pack.regions["face"]
-    offsets, indices = pack.skin_faces()
-    tris = triangles(offsets, indices)
-    tris = tris[(tris < end).all(1) & (tris >= first).all(1)]
+    tris = face_region_triangles(pack)
     skin = key_positions(keyed_face, key).astype(np.float64)
     rest = key_positions(parts, "Basis")
     moved = key_positions(parts, key).astype(np.float64)
@@ -141,6 +145,58 @@ def test_the_teeth_never_come_through_the_lips(keyed_face, parts, pack, key, reg
         margin = margin_behind_lips(skin, tris, teeth)
         # Behind the lips by a millimetre at least, and the measure finds the lips (it can fail).
         assert 0.1 <= margin < 3.0, (region, margin)
+
+
+def points_with_no_skin_ahead(skin, tris, points, forward=FORWARD):
+    """How many `points` no skin triangle covers from the front (seen along `forward`)."""
+    a, b, c = skin[tris[:, 0]], skin[tris[:, 1]], skin[tris[:, 2]]
+    v0, v1 = (b - a)[:, :2], (c - a)[:, :2]
+    det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
+    ok = np.abs(det) > 1e-12
+    covered = np.zeros(len(points), bool)
+    for start in range(0, len(points), 256):  # (points x triangles) in slices, to bound memory
+        p = points[start:start + 256]
+        d = p[:, None, :2] - a[None, :, :2]
+        u = (d[..., 0] * v1[:, 1] - d[..., 1] * v1[:, 0]) / np.where(ok, det, 1)
+        v = (v0[:, 0] * d[..., 1] - v0[:, 1] * d[..., 0]) / np.where(ok, det, 1)
+        depth = a[:, 2] + u * (b - a)[:, 2] + v * (c - a)[:, 2]
+        covered[start:start + 256] = (ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (depth > p[:, None, 2])).any(1)
+    return int((~covered).sum())
+
+
+# The mouth shapes that show teeth from the front: the open smile bares the upper teeth, a and e
+# the lower ones too. The neutral shows none (the measure can fail both ways).
+@pytest.mark.parametrize("key, region, seen", [("smile_open", "teeth_upper", True), ("a", "teeth_lower", True),
+                                               ("Basis", "teeth_upper", False), ("Basis", "teeth_lower", False)])
+def test_the_teeth_show_when_the_mouth_opens(keyed_face, parts, pack, key, region, seen):
+    tris = face_region_triangles(pack)
+    skin = key_positions(keyed_face, key).astype(np.float64)
+    rest = key_positions(parts, "Basis")
+    teeth = key_positions(parts, key).astype(np.float64)[parts_range(parts, region)]
+    crown = teeth[crowns(rest[parts_range(parts, region)], region)]
+    shown = points_with_no_skin_ahead(skin, tris, crown) / len(crown)
+    assert (shown > 0.05) if seen else (shown == 0), (key, region, shown)
+
+
+def test_a_strength_change_moves_the_teeth_with_it(keyed_face, parts, pack, model_path):
+    """The live slider rewrites the face's key; the parts' key of the same name follows it, as a
+    fresh fit of the parts to the new key would place them."""
+    import hyojo.api as api
+    from hyojo.core.fit.face_parts import fit_parts, parts_displacement
+    model = api.load_model(model_path)
+    before = key_positions(parts, "a")
+    try:
+        assert api.update_expression_key(keyed_face, model, "a", 0.3)
+        after = key_positions(parts, "a")
+        basis = key_positions(keyed_face, "Basis")
+        expected = key_positions(parts, "Basis") + parts_displacement(
+            pack, fit_parts(pack, basis), key_positions(keyed_face, "a") - basis)
+    finally:
+        api.update_expression_key(keyed_face, model, "a", 1.0)
+    moved = np.abs(after - before).max()
+    assert moved > 1e-3, moved  # cm (the strength changes a's face key by a few tenths of a mm)
+    assert np.abs(after - expected).max() < 0.05 * moved
+    assert np.abs(key_positions(parts, "a") - before).max() < 0.05 * moved  # back where it was
 
 
 def test_the_iris_is_seen_through_the_open_cornea(keyed_face, parts, pack):

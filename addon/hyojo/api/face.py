@@ -2,7 +2,7 @@
 and one shape key per expression written through it."""
 import numpy as np
 
-from ..blender import mesh_arrays, shape_keys
+from ..blender import face_parts, mesh_arrays, shape_keys
 from ..blender.landmarks import landmarks_from_empties
 from ..core.errors import HyojoError
 from ..core.fit import face_fit
@@ -78,9 +78,12 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     strengths = strengths or {}
     displacements = {names[e]: fit.displacement(model, e, strengths.get(e, strength)) for e in model.expressions}
     try:
-        return shape_keys.write_keys(obj, displacements)
+        names = shape_keys.write_keys(obj, displacements)
     except ValueError as error:
         raise HyojoError(str(error)) from None
+    if face_parts.parts_of(obj) is not None:
+        face_parts.add_face_parts(obj)  # its keys follow the new ones (names, strengths)
+    return names
 
 
 def update_expression_key(obj, model, expression, strength, naming="hyojo"):
@@ -90,4 +93,5 @@ def update_expression_key(obj, model, expression, strength, naming="hyojo"):
     if fit is None or name not in shape_keys.hyojo_key_names(obj):
         return False
     shape_keys.set_key_offset(obj, name, fit.displacement(model, expression, strength))
+    face_parts.refresh_part_keys(obj, [name])
     return True

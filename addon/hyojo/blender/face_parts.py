@@ -9,12 +9,13 @@ import bpy
 import numpy as np
 
 from ..core.face_pack import load_face_pack
-from ..core.fit.face_parts import fit_parts, parts_displacement
+from ..core.fit.face_parts import fit_parts, parts_displacement, parts_displacement_in_frame
 from . import mesh_arrays, shape_keys
 from .materials import PARTS, part_materials
 
 SUFFIX = " eyes and teeth"
 OWNER = "hyojo_parts_of"          # on the parts object: the face it belongs to
+FRAME = "hyojo_parts_frame"       # on it too: scale and rotation of the pack in the face (refresh without a refit)
 COLOUR = "Hyojo parts colour"     # per-vertex colour attribute (the iris's pupil and ring)
 # Which material slot (PARTS' order) each region of the pack's parts takes.
 REGION_MATERIAL = {
@@ -119,8 +120,25 @@ def add_face_parts(face, pack=None):
         mesh.materials.append(material)
     mesh.polygons.foreach_set("material_index", _material_indices(parts, offsets, indices))
     obj = _parts_object(face, name, mesh)
+    obj[FRAME] = [parts.scale] + [float(x) for x in parts.rotation.ravel()]
     _add_driven_keys(face, obj, pack, parts, basis)
     return obj
+
+
+def refresh_part_keys(face, names, pack=None):
+    """Rewrites the parts' keys `names` from the face's keys of the same names, after a strength
+    change rewrote them (the live slider): the teeth keep following the jaw. No-op without parts."""
+    obj = parts_of(face)
+    if obj is None or FRAME not in obj or obj.data.shape_keys is None:
+        return
+    pack = pack or load_face_pack()
+    frame = np.asarray(obj[FRAME], np.float64)
+    scale, rotation = frame[0], frame[1:10].reshape(3, 3)
+    basis = shape_keys.basis_positions(face)
+    for name in names:
+        if name in obj.data.shape_keys.key_blocks:
+            delta = shape_keys.key_positions(face, name) - basis
+            shape_keys.set_key_offset(obj, name, parts_displacement_in_frame(pack, scale, rotation, delta))
 
 
 def _parts_object(face, name, mesh):

@@ -183,7 +183,9 @@ def contact_sheet(scene, frames, path, columns=6, labels=None, progress=None):
                 progress(k + 1, len(frames))
             image = bpy.data.images.load(scene.render.filepath)
             w, h = image.size
-            tiles.append(np.array(image.pixels[:], np.float32).reshape(h, w, 4))
+            tile = np.empty(h * w * 4, np.float32)
+            image.pixels.foreach_get(tile)  # pixels[:] builds a Python list of 1.2 M floats per tile
+            tiles.append(tile.reshape(h, w, 4))
             bpy.data.images.remove(image)
         columns = min(columns, len(tiles))
         rows = (len(tiles) + columns - 1) // columns

@@ -37,13 +37,6 @@ class FaceParts:
     face_indices: np.ndarray
     regions: dict                # part name -> (first, end) within the parts' vertices
 
-    def to_pack_frame(self, displacement):
-        """A displacement in the face's coordinates as one in the pack's."""
-        return (np.asarray(displacement, np.float64) @ self.rotation) / self.scale
-
-    def from_pack_frame(self, displacement):
-        return (self.scale * np.asarray(displacement, np.float64) @ self.rotation.T).astype(np.float32)
-
 
 def _check_topology(pack, skin_vertices):
     skin_vertices = np.asarray(skin_vertices, np.float64)
@@ -77,13 +70,27 @@ def fit_parts(pack, skin_vertices):
                      regions=regions)
 
 
+# The expression shapes' Gram matrix is the same for every key of every face: made once per pack
+# (the live slider refreshes the parts' key on each change).
+_expression_basis_of = {}
+
+
+def _expression_basis(pack):
+    cached = _expression_basis_of.get(id(pack))
+    if cached is None or cached[0] is not pack:
+        skin = pack.skin_vertex_count
+        shapes = pack.expression_deltas[:, :skin].reshape(len(pack.expression_names), -1).astype(np.float64)
+        gram = shapes @ shapes.T
+        cached = (pack, shapes, gram, 1.0 / np.linalg.eigvalsh(gram)[-1])
+        _expression_basis_of.clear()
+        _expression_basis_of[id(pack)] = cached
+    return cached[1:]
+
+
 def expression_weights(pack, skin_displacement_in_pack_frame):
     """The pack's expression-shape weights (0..1) that best explain a skin displacement (pack frame)."""
-    skin = pack.skin_vertex_count
-    shapes = pack.expression_deltas[:, :skin].reshape(len(pack.expression_names), -1).astype(np.float64)
-    gram = shapes @ shapes.T
+    shapes, gram, step = _expression_basis(pack)
     target = shapes @ np.asarray(skin_displacement_in_pack_frame, np.float64).ravel()
-    step = 1.0 / np.linalg.eigvalsh(gram)[-1]
     b = np.zeros(len(shapes))
     for _ in range(EXPRESSION_ITERATIONS):  # projected gradient: the box keeps the parts anatomical
         b = np.clip(b - step * (gram @ b - target), 0.0, 1.0)
@@ -92,9 +99,16 @@ def expression_weights(pack, skin_displacement_in_pack_frame):
 
 def parts_displacement(pack, parts, skin_displacement):
     """The parts' displacement (P, 3, face coordinates) that goes with a skin displacement of the face."""
-    b = expression_weights(pack, parts.to_pack_frame(skin_displacement))
+    return parts_displacement_in_frame(pack, parts.scale, parts.rotation, skin_displacement)
+
+
+def parts_displacement_in_frame(pack, scale, rotation, skin_displacement):
+    """parts_displacement for a face whose frame (x_face = scale * rotation @ x_pack + t) is known,
+    without refitting the parts (a key refreshed after a strength change)."""
+    rotation = np.asarray(rotation, np.float64)
+    b = expression_weights(pack, (np.asarray(skin_displacement, np.float64) @ rotation) / scale)
     skin = pack.skin_vertex_count
     nonzero = np.nonzero(b > 1e-4)[0]
     delta = np.tensordot(b[nonzero], pack.expression_deltas[nonzero, skin:], 1) if len(nonzero) else \
         np.zeros((pack.vertex_count - skin, 3))
-    return parts.from_pack_frame(delta)
+    return (scale * np.asarray(delta, np.float64) @ rotation.T).astype(np.float32)
