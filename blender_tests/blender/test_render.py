@@ -61,6 +61,24 @@ def test_skin_scatters_light_on_this_blender(speaking_face):
     assert radius[0] > radius[1] > radius[2] > 0  # red goes furthest in skin
 
 
+def test_the_lights_shadow_maps_start_far_from_the_light_but_before_the_face(speaking_face):
+    """EEVEE Legacy's shadow maps lose depth precision with a clip start near the light (the
+    default 5 cm): the nose's shadow then leaks a bright wedge onto the cheek. The rig starts them
+    at a quarter of the way to the face, short of every vertex."""
+    import hyojo.api as api
+    from hyojo.blender.shape_keys import basis_positions
+    face, _ = speaking_face
+    api.setup_render(bpy.context.scene, face, engine="EEVEE", resolution=(64, 48), samples=1, parts=False)
+    world = np.array(face.matrix_world)
+    vertices = basis_positions(face) @ world[:3, :3].T + world[:3, 3]
+    for name in ("key", "fill", "rim"):
+        light = bpy.data.objects["Hyojo " + name]
+        if not hasattr(light.data, "shadow_buffer_clip_start"):
+            pytest.skip("this Blender's EEVEE has no shadow clip start")
+        nearest = np.linalg.norm(vertices - np.array(light.location), axis=1).min()
+        assert 0.15 * nearest < light.data.shadow_buffer_clip_start < nearest, name
+
+
 def test_captions_show_the_current_word_and_mora_legibly(speaking_face, tmp_path):
     import hyojo.api as api
     from hyojo.blender.captions import COLLECTION, FONT_PATHS

@@ -1,14 +1,18 @@
-"""Renders the registration figure for docs/registration.md from a make_face_db.py scan database:
+"""Renders the registration figure for docs/registration.md from a scan database with ground truth
+(`bin/hyojo sample-db --kind scan`, or make_face_db.py --kind scan):
 the raw scan, the template fitted to it (colours sampled from the scan), the distance of every
 fitted vertex to the ground truth without and with a shape prior, and the error of the
 expression's motion from the neutral (what a model learns) when the scan is registered on its own,
 when it is tracked from the subject's neutral, and when the template's blendshapes are fitted on
 the neutral first.
 
-blender -b --factory-startup --python docs/tools/render_registration.py -- \
-    --db SCANS --subject s000 --expression a --out docs/images/registration.png \
-    [--shape-prior ../shared/corpus/ict_face_model.npz --shape-prior-modes 30] \
-    [--blendshapes ../shared/corpus/ict_face_model.npz]
+    bin/hyojo sample-db --kind scan --out /tmp/scans --subjects 1
+    blender -b --factory-startup --python docs/tools/render_registration.py -- \
+        --db /tmp/scans --subject s000 --expression a --out docs/images/registration.png
+
+The template, the shape prior (its first 30 identity modes) and the blendshapes are the face
+pack's, as `bin/hyojo build-model` registers by default; --template, --shape-prior and
+--blendshapes name others.
 """
 import argparse
 import math
@@ -20,13 +24,13 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "addon"))
 from hyojo.blender import mesh_arrays  # noqa: E402
+from hyojo.core.face_pack import DEFAULT_PATH as FACE_PACK  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
+from hyojo.core.scan.pack_template import pack_template  # noqa: E402
 from hyojo.core.scan.registration import read_landmarks, register_files, tracking_options  # noqa: E402
 from hyojo.core.scan.shape_prior import read_blendshapes, read_shape_prior  # noqa: E402
 
 FACE_END = 9409  # the ICT face region (vertices 0..9408); the rest is head, neck and mouth socket
-ICT_MODEL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "corpus",
-                         "ict_face_model.npz")
 
 
 def heat(mm, top=3.0):
@@ -55,12 +59,16 @@ def main():
     ap.add_argument("--subject", default="s000")
     ap.add_argument("--expression", default="a")
     ap.add_argument("--out", required=True)
-    ap.add_argument("--shape-prior", default=ICT_MODEL)
+    ap.add_argument("--template", help="a template OBJ with TEMPLATE.landmarks.json beside it (default: the face pack's)")
+    ap.add_argument("--shape-prior", default=FACE_PACK)
     ap.add_argument("--shape-prior-modes", type=int, default=30)
-    ap.add_argument("--blendshapes", default=ICT_MODEL)
+    ap.add_argument("--blendshapes", default=FACE_PACK)
     args = ap.parse_args(argv)
-    template = read_mesh(os.path.join(args.db, "template.obj"))
-    template_landmarks = read_landmarks(os.path.join(args.db, "template.landmarks.json"))
+    if args.template:
+        template = read_mesh(args.template)
+        template_landmarks = read_landmarks(os.path.splitext(args.template)[0] + ".landmarks.json")
+    else:
+        template, template_landmarks = pack_template()
     base = os.path.join(args.db, args.subject)
     scan_path = os.path.join(base, args.expression + ".obj")
     if not os.path.exists(scan_path):

@@ -22,6 +22,7 @@ CENTRE_TOWARDS_CHIN = 0.35
 HEIGHT_PER_EYES_TO_CHIN = 2.3
 THREE_QUARTER_PIVOT_DEPTH = 0.17  # the turn's pivot this share of the frame's height behind the centre
 FRAME_MARGIN = 1.05    # the face's height fills the frame but for this much room
+SHADOW_CLIP_START = 0.25  # of the light's distance to the face (see setup)
 LIGHT_SIZE = 0.6       # area lights this share of the face's height: soft, but still modelling
 
 
@@ -83,6 +84,10 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
         data = bpy.data.lights.get("Hyojo " + name) or bpy.data.lights.new("Hyojo " + name, "AREA")
         data.energy = power * distance ** 2  # same light on the face whatever the scene's scale
         data.size = height * LIGHT_SIZE
+        if hasattr(data, "shadow_buffer_clip_start"):  # EEVEE Legacy's shadow maps (gone in 4.2's EEVEE)
+            # Nothing is near the light: a clip start this far keeps the shadow map's depth precise
+            # enough that the nose's shadow does not leak a bright wedge onto the cheek.
+            data.shadow_buffer_clip_start = SHADOW_CLIP_START * distance
         light = bpy.data.objects.get("Hyojo " + name) or bpy.data.objects.new("Hyojo " + name, data)
         if light.name not in scene.collection.objects:
             scene.collection.objects.link(light)
