@@ -92,6 +92,14 @@ def test_word_without_reading_is_named(tmp_path):
     # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
     ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"),
     ("ついタバコを吸う", "ツイタバコオスウ", "ツイタバコオスウ"),  # kana say their own voicing
+    # rendaku: a native noun cut off its compound is voiced (UniDic's iType), unless it already has
+    # a voiced obstruent (Lyman's law: 手鏡 テカガミ)
+    ("貯金箱に入れた", "チョキンバコニイレタ", "チョキンバコニイレタ"), ("誕生日", "タンジョウビ", "タンジョービ"),
+    ("土砂降りの雨", "ドシャブリノアメ", "ドシャブリノアメ"), ("手鏡", "テカガミ", "テカガミ"),
+    # context readings: 後に opening a sentence, 山 after a name; 明日 is アシタ as said
+    ("後に王になった", "ノチニオウニナッタ", "ノチニオーニナッタ"), ("その後に", "ソノアトニ", "ソノアトニ"),
+    ("エベレスト山に登る", "エベレストサンニノボル", "エベレストサンニノボル"), ("山に登る", "ヤマニノボル", "ヤマニノボル"),
+    ("明日は晴れ", "アスワハレ", "アシタワハレ"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

@@ -34,6 +34,10 @@ class Dictionary:
     numeral: str   # part of speech (first two fields) of numerals
     counter: str   # part of speech prefix of counters
     initial: int = -1  # feature index of the initial's form (UniDic iForm: 濁音形 for 川 ガワ), -1: none
+    # feature index of how the initial changes inside a compound (UniDic iType: カ濁 for 会社, which
+    # is ガイシャ in 子会社), -1: none
+    initial_type: int = -1
+    origin: int = -1  # feature index of the word's origin (UniDic goshu: 和 native, 漢 Sino-Japanese), -1: none
 
     @property
     def path(self):
@@ -44,7 +48,7 @@ class Dictionary:
 
 
 DICTIONARIES = (
-    Dictionary("unidic", "unidic-mecab", "unidic", 20, 9, "名詞,数詞", "接尾辞,名詞的,助数詞", 14),
+    Dictionary("unidic", "unidic-mecab", "unidic", 20, 9, "名詞,数詞", "接尾辞,名詞的,助数詞", 14, 13, 12),
     Dictionary("naist-jdic", "mecab-naist-jdic", "naist-jdic", 7, 8, "名詞,数", "名詞,接尾,助数詞"),
     Dictionary("ipadic", "mecab-ipadic-utf8", "ipadic-utf8", 7, 8, "名詞,数", "名詞,接尾,助数詞"),
 )
@@ -61,6 +65,8 @@ class Word:
     said: str
     pos: str
     initial: str = ""  # how the first kana is changed: 濁音形 (voiced, as in a compound), 半濁音形, or ''
+    initial_type: str = ""  # how it may change in a compound: カ濁 (voiced), ハ混合 (either), or ''
+    origin: str = ""  # 和 (native), 漢 (Sino-Japanese), 外 (loan), 混 (mixed), or ''
 
 
 def installed_dictionaries():
@@ -94,9 +100,9 @@ def _parse(lines, dictionary):
             continue
         fields = line.split("\t")
         surface, pos = fields[0], fields[1] if len(fields) > 1 else ""
-        fields += ["", "", ""]
+        fields += ["", "", "", "", ""]
         spelled, said = ((_to_katakana(f) if f not in ("*", "") else "") for f in fields[2:4])
-        words.append(Word(surface, spelled, said or spelled, pos, fields[4]))
+        words.append(Word(surface, spelled, said or spelled, pos, fields[4], fields[5], fields[6]))
     return out
 
 
@@ -188,7 +194,9 @@ def run(sentences, dictionary=None, mecab=None):
     if dictionary is not None:
         command += ["-d", dictionary.path]
         fields = "%%m\\t%%f[0],%%f[1],%%f[2]\\t%%f[%d]\\t%%f[%d]" % (dictionary.spelled, dictionary.said)
-        fields += ("\\t%%f[%d]\\n" % dictionary.initial) if dictionary.initial >= 0 else "\\n"
+        for extra in (dictionary.initial, dictionary.initial_type, dictionary.origin):
+            fields += ("\\t%%f[%d]" % extra) if extra >= 0 else ""
+        fields += "\\n"
     else:
         fields = "%m\\t%f[0],%f[1],%f[2]\\t%f[7]\\t%f[8]\\n"
     # -O "": the dictionary's own output-format-type (UniDic sets one) would override -F

@@ -394,9 +394,9 @@ def _join_unknown(words):
 
 
 # Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ),
-# or more colloquially (本当 ホント); いう is said ユー.
+# or more colloquially (本当 ホント); いう is said ユー; 明日 is アシタ in speech, アス in writing.
 # Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
-SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー"}
+SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
 # 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
 NANI_BEFORE = ("も", "か", "が", "を", "に")
 # 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
@@ -420,10 +420,36 @@ def _unvoice_word_starts(words):
             w.spelled, w.said = (r[:1].translate(UNVOICED) + r[1:] for r in (w.spelled, w.said))
 
 
+VOICED = str.maketrans("カキクケコサシスセソタチツテトハヒフヘホ", "ガギグゲゴザジズゼゾダヂヅデドバビブベボ")
+# Rendaku is a property of native (和語) second halves, blocked by a voiced obstruent already in
+# the half (Lyman's law; T. J. Vance, An Introduction to Japanese Phonology, 1987, on rendaku):
+# UniDic's iType marks the native nouns that take it (濁) or mostly do (混合)
+COMPOUND_VOICING = ("濁", "混合")
+VOICED_OBSTRUENTS = "ガギグゲゴザジズゼゾダヂヅデドバビブベボ"
+COMPOUND_HEADS = ("名詞,普通名詞", "名詞,固有名詞", "接頭辞")
+# native nouns UniDic marks as voicing that, after a noun, are a phrase rather than a compound's half
+NOT_COMPOUND_HALVES = ("近く", "勝手")
+
+
+def _voice_compound_heads(words):
+    """Rendaku (連濁): a native noun that is the second half of a compound written together takes the
+    voiced initial its UniDic entry marks (貯金箱 チョキンバコ, 土砂降り ドシャブリ, 誕生日 タンジョービ)
+    where MeCab cut the compound in two and gave each half its form alone. Sino-Japanese halves
+    (会社, 所) voice too rarely to guess (JSUT: 7 of 262 after a noun), so they are left alone."""
+    for k in range(1, len(words)):
+        w, before = words[k], words[k - 1]
+        if w.origin == "和" and w.initial == "基本形" and w.initial_type.endswith(COMPOUND_VOICING) \
+                and is_kanji(w.surface[0]) and w.pos.startswith("名詞,普通名詞") \
+                and w.surface not in NOT_COMPOUND_HALVES and before.pos.startswith(COMPOUND_HEADS) \
+                and before.surface and is_kanji(before.surface[-1]) \
+                and not any(c in VOICED_OBSTRUENTS for c in w.said[1:]):
+            w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
+
+
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
-    cut in two by UniDic) is ビ."""
+    cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
@@ -434,6 +460,16 @@ def _context_readings(words):
             w.said = w.spelled = "ニホン"
         elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":
             w.said = w.spelled = "ビ"
+        elif w.surface == "後" and k == 0 and nxt == "に" and w.said == "アト":
+            w.said = w.spelled = "ノチ"  # 後に opening a sentence or phrase is "later", のちに
+        elif w.surface == "山" and k > 0 and w.said == "ヤマ" and _names_a_mountain(words[k - 1]):
+            w.said = w.spelled = "サン"
+
+
+def _names_a_mountain(word):
+    """A katakana word or a proper noun before 山 makes it a mountain's name, サン (エベレスト山, 浅間山)."""
+    return word.pos.startswith("名詞,固有名詞") or (word.surface and all("\u30a1" <= c <= "\u30fa" or c == "ー"
+                                                                         for c in word.surface))
 
 
 def _word_kana(word, spelling):
@@ -501,6 +537,7 @@ def _read_kanji_runs(plans, options):
     for words in results:
         _full_numerals(words)
         _unvoice_word_starts(words)
+        _voice_compound_heads(words)
         _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
