@@ -100,9 +100,21 @@ def test_word_without_reading_is_named(tmp_path):
     ("後に王になった", "ノチニオウニナッタ", "ノチニオーニナッタ"), ("その後に", "ソノアトニ", "ソノアトニ"),
     ("エベレスト山に登る", "エベレストサンニノボル", "エベレストサンニノボル"), ("山に登る", "ヤマニノボル", "ヤマニノボル"),
     ("明日は晴れ", "アスワハレ", "アシタワハレ"),
+    # 一 before k s t h geminates, h becoming p (numbers.py does the counters)
+    ("一酸化炭素", "イッサンカタンソ", "イッサンカタンソ"), ("一歩", "イッポ", "イッポ"),
+    ("二十一世紀", "ニジュウイッセイキ", "ニジューイッセーキ"), ("一部", "イチブ", "イチブ"), ("一番", "イチバン", "イチバン"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled
+    assert read_text(text).kana == said
+
+
+@needs_mecab
+@pytest.mark.parametrize("text, said", [
+    # kana conjunctions ending in the particle は are said ワ; a は that starts a verb stays ハ
+    ("あるいは、", "アルイワ、"), ("もしくは", "モシクワ"), ("または", "マタワ"), ("はねかえす", "ハネカエス"),
+])
+def test_kana_conjunctions_say_their_particle(text, said):
     assert read_text(text).kana == said
 
 

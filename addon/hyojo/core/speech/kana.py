@@ -280,6 +280,13 @@ def _only_longer(written, said):
         w == s or (s == "ー" and w in "ウイオエ") for w, s in zip(written, said))
 
 
+def _ends_in_particle(written, said):
+    """Whether the pronunciation only says a final は/へ as the particle, ワ/エ: conjunctions and
+    adverbs that end in one (あるいは アルイワ, もしくは, または, では)."""
+    return len(written) == len(said) > 1 and written[:-1] == said[:-1] and (written[-1], said[-1]) in (
+        ("ハ", "ワ"), ("ヘ", "エ"))
+
+
 def _may_hold_particle(norm, i, j):
     """Whether kana norm[i:j] may hold the particle は or へ: one follows a word, so a は that
     starts the text or a phrase (は alone, はな) is a syllable."""
@@ -380,6 +387,22 @@ def _full_numerals(words):
             w.said = w.spelled = FULL_FORM[w.said]
 
 
+HANDAKUTEN = str.maketrans("ハヒフヘホ", "パピプペポ")
+
+
+def _geminate_one(words):
+    """一 before a kanji word that starts with k, s, t or h is イッ, and h becomes p (一酸化 イッサンカ,
+    一戸建て イッコダテ, 一小節 イッショーセツ, 一歩 イッポ): the sound change the counters have
+    (numbers.py), which UniDic leaves out when 一 stands alone before a noun."""
+    for k, w in enumerate(words[:-1]):
+        nxt = words[k + 1]
+        if w.pos.startswith("名詞,数") and w.surface.endswith("一") and w.said.endswith("イチ") \
+                and is_kanji(nxt.surface[:1]) and nxt.pos.startswith(("名詞", "接尾辞")) \
+                and nxt.said[:1] in GEMINATING:
+            w.said = w.spelled = w.said[:-1] + "ッ"
+            nxt.said, nxt.spelled = (r[:1].translate(HANDAKUTEN) + r[1:] for r in (nxt.said, nxt.spelled))
+
+
 def _join_unknown(words):
     """Neighbouring words without a reading become one (去 々 -> 去々), so a fallback reads them
     together and 々 can repeat the kanji before it."""
@@ -394,7 +417,7 @@ def _join_unknown(words):
 
 
 # Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ),
-# or more colloquially (本当 ホント); いう is said ユー; 明日 is アシタ in speech, アス in writing.
+# or more colloquially (本当 ホント); いう is said ユー; in speech 明日 is アシタ (アス in writing).
 # Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
 SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
 # 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
@@ -536,13 +559,14 @@ def _read_kanji_runs(plans, options):
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
     for words in results:
         _full_numerals(words)
+        _geminate_one(words)
         _unvoice_word_starts(words)
         _voice_compound_heads(words)
         _context_readings(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
             words = [w if w.pos.startswith("助詞") or _only_longer(to_katakana(w.surface), w.said)
-                     or w.surface in SAID_AS
+                     or _ends_in_particle(to_katakana(w.surface), w.said) or w.surface in SAID_AS
                      else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
 
