@@ -13,6 +13,7 @@ Numbers, capital letters and symbols are read aloud (numbers.py). A word no dict
 falls back to another dictionary, then to per-kanji readings, then to a pause, each time with a
 warning naming the word and its position; ``strict`` makes those warnings errors.
 """
+import re
 import unicodedata
 from dataclasses import dataclass, field
 from typing import List, Tuple
@@ -331,6 +332,11 @@ def _merge_numerals(words, dic):
     word read by numbers.py, with the sound changes dictionaries miss (ハッピャク, イッポン, ヨウカ)."""
     out, k = [], 0
     while k < len(words):
+        lexical = _lexical_numeral_word(words, k)
+        if lexical:
+            out.append(lexical[0])
+            k = lexical[1]
+            continue
         j = k
         while j < len(words) and words[j].pos.startswith(dic.numeral if dic else "名詞,数") \
                 and numbers.kanji_number_value(words[j].surface) is not None:
@@ -358,6 +364,34 @@ def _merge_numerals(words, dic):
             out.append(dictionaries.Word(numeral + (counter or ""), kana, numbers.said(kana), "名詞,数"))
         k = end
     return out
+
+
+# Words whose numerals count nothing, read as any dictionary gives them (大辞林), where UniDic cuts
+# them into numeral and counter (三 日 月 ミッカガツ) or reads them as one rarer word
+LEXICAL_NUMERAL_WORDS = {"三日月": "ミカヅキ", "二人三脚": "ニニンサンキャク", "一石二鳥": "イッセキニチョウ",
+                         "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ"}
+LONGEST_LEXICAL = max(len(w) for w in LEXICAL_NUMERAL_WORDS)
+# a date in kanji that UniDic takes for a surname (四月一日 ワタヌキ, 八月一日 ホズミ)
+KANJI_DATE = re.compile("([〇一二三四五六七八九十]+)月([〇一二三四五六七八九十]+)日")
+
+
+def _lexical_numeral_word(words, k):
+    """(one Word, index after it) when words[k:] start with a lexical numeral word or words[k] is a
+    kanji date, else None."""
+    date = KANJI_DATE.fullmatch(words[k].surface)
+    if date:
+        kana = (numbers.read_kanji_number(date.group(1), "月")
+                + numbers.read_kanji_number(date.group(2), "日", after_month=True))
+        return dictionaries.Word(words[k].surface, kana, numbers.said(kana), "名詞,数"), k + 1
+    surface = ""
+    for j in range(k, min(len(words), k + LONGEST_LEXICAL)):
+        surface += words[j].surface
+        if surface in LEXICAL_NUMERAL_WORDS:
+            kana = LEXICAL_NUMERAL_WORDS[surface]
+            return dictionaries.Word(surface, kana, numbers.said(kana), "名詞,数"), j + 1
+        if len(surface) >= LONGEST_LEXICAL:
+            break
+    return None
 
 
 # 十分 before these is the adjective "enough" (ジュウブン), not ten minutes

@@ -129,8 +129,8 @@ def _counted(n, counter, after_month=False):
     reading, row = COUNTERS[counter]
     if counter == "人" and n in (1, 2):
         return ("ヒトリ", "フタリ")[n - 1]
-    if counter in ("日",) and n in NATIVE_DAYS:
-        return NATIVE_DAYS[n]
+    if counter in ("日", "日間") and n in NATIVE_DAYS:
+        return NATIVE_DAYS[n] + ("カン" if counter == "日間" else "")  # 三日間 ミッカカン
     if counter == "日" and n == 1:
         return "ツイタチ" if after_month else "イチニチ"
     if counter == "つ":
