@@ -124,6 +124,7 @@ def test_lowercase_latin_that_is_not_romaji_is_spelled_out_with_a_warning():
     # words whose numerals count nothing, and kanji dates UniDic takes for surnames (ワタヌキ)
     ("三日月が出た", "ミカヅキガデタ"), ("二人三脚", "ニニンサンキャク"), ("一石二鳥", "イッセキニチョー"),
     ("三日間", "ミッカカン"), ("四月一日", "シガツツイタチ"), ("八月一日に", "ハチガツツイタチニ"),
+    ("三つ子の中で", "ミツゴノナカデ"), ("もらった五十銭を", "モラッタゴジュッセンオ"),  # 十 geminates ジュッ
 ])
 def test_kanji_numbers_in_sentences(text, kana):
     assert read_text(text).kana == kana

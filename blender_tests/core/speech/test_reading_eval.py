@@ -8,7 +8,7 @@ import pytest
 from hyojo.core.speech.dictionary import BY_NAME
 from hyojo.core.speech.kana import Options
 from hyojo.core.speech.morae import segment
-from hyojo.core.speech.reading_eval import read_corpus, score, tokens
+from hyojo.core.speech.reading_eval import error_places, read_corpus, score, tokens
 
 CORPUS = os.path.join(os.path.dirname(__file__), "..", "..", "data", "jsut_basic5000", "basic5000_kana.tsv")
 needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["unidic"].installed(),
@@ -19,6 +19,15 @@ def test_notation_is_normalised():
     assert [t for t, _ in tokens(segment("カアヲヅヂ"))] == [t for t, _ in tokens(segment("カーオズジ"))]
     assert [t for t, _ in tokens(segment("エイ"))] != [t for t, _ in tokens(segment("エー"))]
     assert [c for _, c in tokens(segment("サンポ、ア"))] == [False, True, True, False]
+
+
+@pytest.mark.parametrize("ours, reference, kind", [
+    ("エイガ", "エーガ", "long vowel"), ("カンコー", "カンコウ", "long vowel"), ("チャワン", "ジャワン", "voicing"), ("カワ", "ガワ", "voicing"),
+    ("ヒ", "ビ", "voicing"),
+    ("キツネハ", "キツネワ", "particle"), ("シテイル", "シテル", "dropped i"), ("アトニ", "ノチニ", "other reading"),
+])
+def test_error_places_are_sorted_by_kind(ours, reference, kind):
+    assert error_places([t for t, _ in tokens(segment(ours))], [t for t, _ in tokens(segment(reference))]) == {kind: 1}
 
 
 def test_corpus_reads_with_prosody_marks_removed():

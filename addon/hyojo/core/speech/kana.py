@@ -369,7 +369,8 @@ def _merge_numerals(words, dic):
 # Words whose numerals count nothing, read as any dictionary gives them (大辞林), where UniDic cuts
 # them into numeral and counter (三 日 月 ミッカガツ) or reads them as one rarer word
 LEXICAL_NUMERAL_WORDS = {"三日月": "ミカヅキ", "二人三脚": "ニニンサンキャク", "一石二鳥": "イッセキニチョウ",
-                         "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ"}
+                         "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ",
+                         "三つ子": "ミツゴ", "四つ子": "ヨツゴ", "五つ子": "イツツゴ"}
 LONGEST_LEXICAL = max(len(w) for w in LEXICAL_NUMERAL_WORDS)
 # a date in kanji that UniDic takes for a surname (四月一日 ワタヌキ, 八月一日 ホズミ)
 KANJI_DATE = re.compile("([〇一二三四五六七八九十]+)月([〇一二三四五六七八九十]+)日")
@@ -414,7 +415,11 @@ def _counter_after(words, j, numeral):
 
 
 def _full_numerals(words):
-    """UniDic's geminate numeral forms (イッ) before a word that does not start with k s t h p."""
+    """UniDic's geminate numeral forms (イッ) before a word that does not start with k s t h p;
+    its older geminate of 十, ジッ, is said ジュッ as numbers.py says it (五十銭 ゴジュッセン)."""
+    for w in words:
+        if w.pos.startswith("名詞,数") and "ジッ" in w.said:
+            w.said, w.spelled = w.said.replace("ジッ", "ジュッ"), w.spelled.replace("ジッ", "ジュッ")
     for k, w in enumerate(words[:-1]):
         following = words[k + 1].said[:1]
         if w.pos.startswith("名詞,数") and w.said in FULL_FORM and following and following not in GEMINATING:

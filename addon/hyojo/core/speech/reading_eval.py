@@ -8,7 +8,9 @@ Notation is normalised before comparing, because the same sound can be written t
     said as one long vowel is exactly what is measured;
   * pauses, punctuation and the corpus's prosody marks (^ $ [ ] # ? _) are not morae.
 """
+import difflib
 import re
+from collections import Counter
 from dataclasses import dataclass, field
 from typing import List
 
@@ -77,6 +79,57 @@ def levenshtein_alignment(a, b):
     return d[n][m], pairs
 
 
+# What kind of difference a place where the reading and the reference part is, in the order tried
+ERROR_KINDS = ("long vowel", "voicing", "particle", "dropped i", "other reading")
+PARTICLE_PAIRS = {("ha", "wa"), ("wa", "ha"), ("he", "e"), ("e", "he")}
+
+
+# a voiced onset and the voiceless ones it voices (ジ is シ's and チ's, ズ ス's and ツ's, ブ ハ's and フ's)
+DEVOICED = {"g": ("k",), "gy": ("ky",), "z": ("s", "ts"), "j": ("sh", "ch"), "d": ("t",), "b": ("h", "f", "p"),
+            "by": ("hy", "py"), "p": ("h", "f")}
+
+
+def _voicing_pair(a, b):
+    """Whether tokens a and b are one mora said with and without voicing (ca/ga, cha/ja, hi/bi)."""
+    def split(t):
+        return (t[:-1], t[-1]) if t[-1:] in "aiueo" else (t, "")
+    (ca, va), (cb, vb) = split(a), split(b)
+    return va == vb and (cb in DEVOICED.get(ca, ()) or ca in DEVOICED.get(cb, ()))
+
+
+def _held_or_written(a, b):
+    """Whether two tokens are a held vowel (e:) and the vowel kana that spell it (i, u)."""
+    return (a.endswith(":") and b in ("i", "u")) or (b.endswith(":") and a in ("i", "u"))
+
+
+def error_kind(ours, reference):
+    """The kind of one differing place, from the tokens on either side.
+      long vowel: a vowel held (ー) on one side is said as written (イ, ウ) on the other (エーガ/エイガ);
+      voicing: the same morae but for voicing (チャワン/ジャワン, ヒ/ビ in compounds);
+      particle: は/へ read ハ/ヘ on one side and ワ/エ on the other;
+      dropped i: one イ more or less (している シテイル/シテル, the speaker's contraction);
+      other reading: anything else (another reading of the kanji: 後 アト/ノチ, 山 ヤマ/サン)."""
+    if len(ours) == len(reference) and all(a == b or _held_or_written(a, b) for a, b in zip(ours, reference)):
+        return "long vowel"
+    if ours != reference and len(ours) == len(reference) \
+            and all(a == b or _voicing_pair(a, b) for a, b in zip(ours, reference)):
+        return "voicing"
+    if len(ours) == len(reference) == 1 and (ours[0], reference[0]) in PARTICLE_PAIRS:
+        return "particle"
+    if sorted((ours, reference)) == [[], ["i"]]:
+        return "dropped i"
+    return "other reading"
+
+
+def error_places(ours, reference):
+    """Counter of error_kind over the places where two token lists differ."""
+    kinds = Counter()
+    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(None, ours, reference, autojunk=False).get_opcodes():
+        if op != "equal":
+            kinds[error_kind(ours[i1:i2], reference[j1:j2])] += 1
+    return kinds
+
+
 @dataclass
 class Score:
     sentences: int = 0
@@ -89,6 +142,7 @@ class Score:
     closures_read: int = 0
     closures_matched: int = 0
     wrong: List[tuple] = field(default_factory=list)
+    error_kinds: Counter = field(default_factory=Counter)
 
     def to_dict(self):
         return {"sentences": self.sentences, "sentence_accuracy": self.exact / max(self.sentences, 1),
@@ -115,6 +169,7 @@ def score(sentences, options=None):
         result.closures_read += sum(c for _, c in ours)
         result.closures_matched += sum(ours[i][1] and reference[j][1] for i, j in pairs)
         if distance:
+            result.error_kinds.update(error_places([t for t, _ in ours], [t for t, _ in reference]))
             result.wrong.append((sentence.key, sentence.text, "".join(m.text for m in morae if not m.is_pause),
                                  sentence.kana))
     return result
