@@ -78,8 +78,9 @@ bench-scan-model: build
 
 # Reading as said on the 4000 JSUT basic5000 sentences of the test data (about a minute);
 # the tests score the first 100.
+# READING_HELDOUT=FILE scores held-out sentences too (bench/make_heldout_reading_corpus.py writes them)
 bench-reading: deps
-	$(PYTHON) bench/bench_reading.py --write-docs
+	$(PYTHON) bench/bench_reading.py --write-docs $(if $(READING_HELDOUT),--heldout $(READING_HELDOUT))
 
 # Registration against the ground truth and the models it gives (12 subjects, about 45 minutes),
 # then how much a shape prior has to span (6 neutrals, 4 minutes).

@@ -1,9 +1,12 @@
 """Reading as said, on the whole JSUT basic5000 test set (4000 sentences with official kana).
 
-/usr/bin/python3 bench/bench_reading.py [--write-docs] [--limit N] [--wrong FILE]
+/usr/bin/python3 bench/bench_reading.py [--write-docs] [--limit N] [--wrong FILE] [--heldout TSV]
 Prints, per installed MeCab dictionary and for both modes (said, --spelling), the mora error
-rate, sentence accuracy, refusals and lip-closure recall/precision, and the batch speed of
-`bin/hyojo morae --file`; --write-docs puts the table into docs/speech.md.
+rate, sentence accuracy, refusals and lip-closure recall/precision, the kinds of the places
+read wrongly (default dictionary, as said), and the batch speed of `bin/hyojo morae --file`;
+--heldout also scores the default dictionary on sentences kept out of the repository and out
+of the tuning (bench/make_heldout_reading_corpus.py writes JSUT's 4001-5000); --write-docs puts
+the tables into docs/speech.md.
 """
 import argparse
 import json
@@ -17,7 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import REPO, write_docs_section  # noqa: E402
 from hyojo.core.speech import dictionary  # noqa: E402
 from hyojo.core.speech.kana import Options  # noqa: E402
-from hyojo.core.speech.reading_eval import read_corpus, score  # noqa: E402
+from hyojo.core.speech.reading_eval import ERROR_KINDS, read_corpus, score  # noqa: E402
 
 CORPUS = os.path.join(REPO, "blender_tests", "data", "jsut_basic5000", "basic5000_kana.tsv")
 PERCENT = 100.0
@@ -35,34 +38,68 @@ def batch_speed(sentences):
     return len(sentences) / seconds
 
 
+HEADER = ["| dictionary | mode | mora error | sentences exact | refused | with warnings | closure recall "
+          "| closure precision |", "|---|---|---|---|---|---|---|---|"]
+
+
+def row(name, spelling, result):
+    r = result.to_dict()
+    return "| %s | %s | %.2f%% | %.1f%% | %d | %d | %.2f%% | %.2f%% |" % (
+        name, "spelling" if spelling else "said", PERCENT * r["mora_error_rate"],
+        PERCENT * r["sentence_accuracy"], r["refused"], r["sentences_with_warnings"],
+        PERCENT * r["closure_recall"], PERCENT * r["closure_precision"])
+
+
+def kinds_line(result):
+    """The places read wrongly, by kind (reading_eval.error_kind)."""
+    total = sum(result.error_kinds.values())
+    return "Places read wrongly: %d, of which %s." % (total, ", ".join(
+        "%s %d" % (kind, result.error_kinds[kind]) for kind in ERROR_KINDS))
+
+
+def heldout(path):
+    """The default dictionary, as said, on the held-out sentences."""
+    sentences = read_corpus(path)
+    main = dictionary.installed_dictionaries()[0]
+    result = score(sentences, Options(dictionary=main.name))
+    lines = ["%d held-out sentences (%s to %s, kept out of the repository):" % (
+        len(sentences), sentences[0].key, sentences[-1].key), ""] + HEADER + [row(main.name, False, result),
+                                                                            "", kinds_line(result)]
+    print("\n".join(lines))
+    return lines
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write-docs", action="store_true")
     parser.add_argument("--limit", type=int, default=None)
     parser.add_argument("--wrong", help="write the sentences read wrongly (default dictionary, said) as JSON")
+    parser.add_argument("--heldout", help="a TSV of held-out sentences to score as well")
     args = parser.parse_args()
     sentences = read_corpus(CORPUS, args.limit)
-    rows = ["| dictionary | mode | mora error | sentences exact | refused | with warnings | closure recall "
-            "| closure precision |", "|---|---|---|---|---|---|---|---|"]
+    rows, kinds = list(HEADER), ""
     for d in dictionary.installed_dictionaries():
         for spelling in (False, True):
             t0 = time.perf_counter()
             result = score(sentences, Options(spelling=spelling, dictionary=d.name))
-            r = result.to_dict()
-            rows.append("| %s | %s | %.2f%% | %.1f%% | %d | %d | %.2f%% | %.2f%% |" % (
-                d.name, "spelling" if spelling else "said", PERCENT * r["mora_error_rate"],
-                PERCENT * r["sentence_accuracy"], r["refused"], r["sentences_with_warnings"],
-                PERCENT * r["closure_recall"], PERCENT * r["closure_precision"]))
+            rows.append(row(d.name, spelling, result))
             print(rows[-1], "(%.1f s)" % (time.perf_counter() - t0), flush=True)
-            if args.wrong and d == dictionary.installed_dictionaries()[0] and not spelling:
-                with open(args.wrong, "w", encoding="utf-8") as f:
-                    json.dump(result.wrong, f, ensure_ascii=False, indent=0)
+            if d == dictionary.installed_dictionaries()[0] and not spelling:
+                kinds = kinds_line(result)
+                if args.wrong:
+                    with open(args.wrong, "w", encoding="utf-8") as f:
+                        json.dump(result.wrong, f, ensure_ascii=False, indent=0)
+    print(kinds)
     speed = batch_speed(sentences)
     lines = ["%d JSUT basic5000 sentences (`make bench-reading`):" % len(sentences), ""] + rows + [
-        "", "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included." % speed]
+        "", kinds + " (default dictionary, as said)", "",
+        "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included." % speed]
     print(lines[-1])
+    held = heldout(args.heldout) if args.heldout else None
     if args.write_docs:
         write_docs_section("bench-reading", lines, doc="speech.md")
+        if held:
+            write_docs_section("bench-reading-heldout", held, doc="speech.md")
 
 
 if __name__ == "__main__":

@@ -90,7 +90,7 @@ def test_word_without_reading_is_named(tmp_path):
     ("東京へ行った", "トウキョウエイッタ", "トーキョーエイッタ"), ("今日は", "キョウワ", "キョーワ"),
     ("映画を観光", "エイガオカンコウ", "エーガオカンコー"), ("クリスは来た", "クリスワキタ", "クリスワキタ"),
     # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
-    ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"),
+    ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"), ("その川を", "ソノカワオ", "ソノカワオ"),
     ("ついタバコを吸う", "ツイタバコオスウ", "ツイタバコオスウ"),  # kana say their own voicing
     # rendaku: a native noun cut off its compound is voiced (UniDic's iType), unless it already has
     # a voiced obstruent (Lyman's law: 手鏡 テカガミ)

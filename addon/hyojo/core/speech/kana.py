@@ -467,8 +467,8 @@ NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "
 
 
 UNVOICED = str.maketrans("ガギグゲゴザジズゼゾダヂヅデドバビブベボパピプペポ", "カキクケコサシスセソタチツテトハヒフヘホハヒフヘホ")
-# After these (or at the start of a run) no word is the second half of a compound
-NOT_COMPOUNDING = ("助詞", "助動詞", "補助記号", "接続詞", "感動詞")
+# After these (or at the start of a run) no word is the second half of a compound (その川 ソノカワ)
+NOT_COMPOUNDING = ("助詞", "助動詞", "補助記号", "接続詞", "感動詞", "連体詞")
 
 
 def _unvoice_word_starts(words):
