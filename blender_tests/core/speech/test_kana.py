@@ -103,6 +103,14 @@ def test_word_without_reading_is_named(tmp_path):
     # 一 before k s t h geminates, h becoming p (numbers.py does the counters)
     ("一酸化炭素", "イッサンカタンソ", "イッサンカタンソ"), ("一歩", "イッポ", "イッポ"),
     ("二十一世紀", "ニジュウイッセイキ", "ニジューイッセーキ"), ("一部", "イチブ", "イチブ"), ("一番", "イチバン", "イチバン"),
+    # お + native words, family words before さん, 何時 the hour but 何時か いつか, 今日では nowadays
+    ("御急ぎで", "オイソギデ", "オイソギデ"), ("御社", "オンシャ", "オンシャ"), ("お母さんは", "オカアサンワ", "オカアサンワ"),
+    ("何時ですか", "ナンジデスカ", "ナンジデスカ"), ("何時か", "イツカ", "イツカ"), ("今日では", "コンニチデワ", "コンニチデワ"),
+    ("今日は", "キョウワ", "キョーワ"), ("他に道も", "ホカニミチモ", "ホカニミチモ"),
+    ("私は", "ワタクシワ", "ワタシワ"), ("私どもとして", "ワタクシドモトシテ", "ワタクシドモトシテ"),
+    # a hyphen between words is a gap, not a long vowel; phone numbers are read digit by digit
+    ("応力-ひずみ曲線", "オウリョク ヒズミキョクセン", "オーリョク ヒズミキョクセン"),
+    ("４８６ー２４３５です", "ヨンハチロク、ニイヨンサンゴオデス", "ヨンハチロク、ニイヨンサンゴーデス"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

@@ -10,7 +10,7 @@ import shutil
 import pytest
 
 from hyojo.core.speech.kana import Options, read_text
-from hyojo.core.speech.numbers import kanji_number_value, read_arabic, read_kanji_number, said
+from hyojo.core.speech.numbers import kanji_number_value, read_arabic, read_kanji_number, read_phone_number, said
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 
@@ -82,6 +82,18 @@ def test_not_numerals():
 
 def test_fractions():
     assert read_arabic("3分の1", 0) == ("サンブン", 2) and read_arabic("4分の3", 0) == ("ヨンブン", 2)
+
+
+@pytest.mark.parametrize("text, kana", [
+    ("486-2435", "ヨンハチロク、ニイヨンサンゴオ"), ("03-1234-5678", "ゼロサン、イチニイサンヨン、ゴオロクナナハチ"),
+    ("212ー836ー1725", "ニイイチニイ、ハチサンロク、イチナナニイゴオ"),
+])
+def test_phone_numbers_digit_by_digit(text, kana):
+    assert read_phone_number(text, 0) == (kana, len(text))
+
+
+def test_not_phone_numbers():
+    assert read_phone_number("3-5", 0) is None and read_phone_number("2024", 0) is None
 
 
 def test_first_day_after_a_month():

@@ -253,6 +253,9 @@ def _plan_text(text, options):
             elif not options.spelling and (_may_hold_particle(norm, i, j) or _has_long_vowel_spelling(norm[i:j])):
                 plan.particle_runs.append((i, norm[i:j], spans[i:j]))
             i = j
+        elif "0" <= c <= "9" and numbers.read_phone_number(norm, i):
+            spelled, j = numbers.read_phone_number(norm, i)
+            i = _add_piece(plan, i, j, plan.kana(spelled))
         elif "0" <= c <= "9":
             spelled, j = numbers.read_arabic(norm, i, after_month=norm[:i].endswith("月"))
             if j < n - 1 and norm[j] in "~〜" and "0" <= norm[j + 1] <= "9":
@@ -263,6 +266,8 @@ def _plan_text(text, options):
             while j < n and (is_romaji_letter(norm[j]) or norm[j] in "'-"):
                 j += 1
             i = _add_piece(plan, i, j, None, _read_latin(plan, i, j))
+        elif c == "-" and i > 0 and not is_kana(norm[i - 1]):
+            i = _add_piece(plan, i, i + 1, " ")  # 応力-ひずみ: a hyphen between words, not a long vowel
         elif c in numbers.SYMBOLS:
             i = _add_piece(plan, i, i + 1, plan.kana(numbers.SYMBOLS[c]))
         else:
@@ -455,10 +460,16 @@ def _join_unknown(words):
     return out
 
 
-# Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ),
+# Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ, in
+# _context_readings),
 # or more colloquially (本当 ホント); いう is said ユー; in speech 明日 is アシタ (アス in writing).
 # Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
-SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
+SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
+# 母さん 父さん 兄さん 姉さん (お母さん): the family words before さん take their familiar forms
+FAMILY_BEFORE_SAN = {"母": "カア", "父": "トウ", "兄": "ニイ", "姉": "ネエ"}
+# 何時 in kanji asks the hour (ナンジ: the 常用漢字表 gives no いつ for it) but for いつか いつも
+# いつの間に, which are written 何時 too
+ITSU_BEFORE = ("か", "も", "の", "しか", "でも")
 # 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
 NANI_BEFORE = ("も", "か", "が", "を", "に")
 # 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
@@ -516,8 +527,19 @@ def _context_readings(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
             w.said = w.spelled = "ナニ"
-        elif w.surface == "他" and nxt == "の":
+        elif w.surface == "他" and nxt in ("の", "に"):
             w.said = w.spelled = "ホカ"
+        elif w.surface in FAMILY_BEFORE_SAN and nxt in ("さん", "様", "ちゃん"):
+            w.spelled = FAMILY_BEFORE_SAN[w.surface]
+            w.said = numbers.said(w.spelled)
+        elif w.surface == "何時" and nxt not in ITSU_BEFORE:
+            w.said = w.spelled = "ナンジ"
+        elif w.surface == "今日" and nxt == "で" and k + 2 < len(words) and words[k + 2].surface == "は":
+            w.said, w.spelled = "コンニチ", "コンニチ"  # 今日では: nowadays
+        elif w.surface == "御" and k + 1 < len(words) and words[k + 1].origin == "和" and w.said in ("ゴ", "オン"):
+            w.said = w.spelled = "オ"
+        elif w.surface == "私" and w.said == "ワタクシ" and nxt not in ("ども", "共"):
+            w.said = "ワタシ"  # but 私ども stays ワタクシドモ, and 私生活 シセーカツ
         elif w.surface == "日本" and nxt in NIHON_BEFORE:
             w.said = w.spelled = "ニホン"
         elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":

@@ -191,6 +191,23 @@ def _vowel_of(kana):
     return KANA.get(kana, ("", None))[1]
 
 
+# Digit groups joined by hyphens (a phone number, 486-2435) are read digit by digit with a pause
+# between groups, and the one-mora digits 2 and 5 are lengthened to two (ニー, ゴー), as phone
+# numbers are said (NHK 日本語発音アクセント新辞典, appendix on numerals).
+PHONE_NUMBER = re.compile(r"\d{2,}(?:[-ー－]\d{2,})+")
+PHONE_DIGITS = DIGITS[:2] + ("ニイ",) + DIGITS[3:5] + ("ゴオ",) + DIGITS[6:]
+
+
+def read_phone_number(text, at):
+    """(spelled kana with 、 between groups, end index) for a hyphenated digit string at text[at],
+    else None."""
+    m = PHONE_NUMBER.match(text, at)
+    if not m:
+        return None
+    groups = re.split("[-ー－]", m.group())
+    return "、".join("".join(PHONE_DIGITS[int(d)] for d in g) for g in groups), m.end()
+
+
 def read_arabic(text, at, after_month=False):
     """The number starting at text[at] (digits, 1,000 separators, a decimal part) with the counter
     or symbol after it -> (spelled kana, end index)."""
