@@ -53,7 +53,7 @@ def row(name, spelling, result):
 def kinds_line(result):
     """The places read wrongly, by kind (reading_eval.error_kind)."""
     total = sum(result.error_kinds.values())
-    return "Places read wrongly: %d, of which %s." % (total, ", ".join(
+    return "Places read wrongly (the first dictionary, as said): %d, of which %s." % (total, ", ".join(
         "%s %d" % (kind, result.error_kinds[kind]) for kind in ERROR_KINDS))
 
 
@@ -92,7 +92,7 @@ def main():
     print(kinds)
     speed = batch_speed(sentences)
     lines = ["%d JSUT basic5000 sentences (`make bench-reading`):" % len(sentences), ""] + rows + [
-        "", kinds + " (default dictionary, as said)", "",
+        "", kinds, "",
         "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included." % speed]
     print(lines[-1])
     held = heldout(args.heldout) if args.heldout else None
