@@ -110,7 +110,7 @@ def test_word_without_reading_is_named(tmp_path):
     ("私は", "ワタクシワ", "ワタシワ"), ("私どもとして", "ワタクシドモトシテ", "ワタクシドモトシテ"),
     # a hyphen between words is a gap, not a long vowel; phone numbers are read digit by digit
     ("応力-ひずみ曲線", "オウリョク ヒズミキョクセン", "オーリョク ヒズミキョクセン"),
-    ("４８６ー２４３５です", "ヨンハチロク、ニイヨンサンゴオデス", "ヨンハチロク、ニイヨンサンゴーデス"),
+    ("４８６ー２４３５です", "ヨンハチロク、ニーヨンサンゴーデス", "ヨンハチロク、ニーヨンサンゴーデス"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

@@ -85,8 +85,8 @@ def test_fractions():
 
 
 @pytest.mark.parametrize("text, kana", [
-    ("486-2435", "ヨンハチロク、ニイヨンサンゴオ"), ("03-1234-5678", "ゼロサン、イチニイサンヨン、ゴオロクナナハチ"),
-    ("212ー836ー1725", "ニイイチニイ、ハチサンロク、イチナナニイゴオ"),
+    ("486-2435", "ヨンハチロク、ニーヨンサンゴー"), ("03-1234-5678", "ゼロサン、イチニーサンヨン、ゴーロクナナハチ"),
+    ("212ー836ー1725", "ニーイチニー、ハチサンロク、イチナナニーゴー"), ("0120-12", "ゼロイチニーゼロ、イチニー"),
 ])
 def test_phone_numbers_digit_by_digit(text, kana):
     assert read_phone_number(text, 0) == (kana, len(text))
@@ -94,6 +94,7 @@ def test_phone_numbers_digit_by_digit(text, kana):
 
 def test_not_phone_numbers():
     assert read_phone_number("3-5", 0) is None and read_phone_number("2024", 0) is None
+    assert read_phone_number("1990-2000", 0) is None
 
 
 def test_first_day_after_a_month():

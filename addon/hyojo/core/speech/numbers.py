@@ -194,8 +194,10 @@ def _vowel_of(kana):
 # Digit groups joined by hyphens (a phone number, 486-2435) are read digit by digit with a pause
 # between groups, and the one-mora digits 2 and 5 are lengthened to two (ニー, ゴー), as phone
 # numbers are said (NHK 日本語発音アクセント新辞典, appendix on numerals).
-PHONE_NUMBER = re.compile(r"\d{2,}(?:[-ー－]\d{2,})+")
-PHONE_DIGITS = DIGITS[:2] + ("ニイ",) + DIGITS[3:5] + ("ゴオ",) + DIGITS[6:]
+# Three groups, or two that start with 0 or are a local number (486-2435): not a range of
+# years (1990-2000).
+PHONE_NUMBER = re.compile(r"\d{2,}[-ー－]\d{2,}(?:[-ー－]\d{2,})+|0\d+[-ー－]\d{2,}|\d{3}[-ー－]\d{4}(?!\d)")
+PHONE_DIGITS = DIGITS[:2] + ("ニー",) + DIGITS[3:5] + ("ゴー",) + DIGITS[6:]
 
 
 def read_phone_number(text, at):
