@@ -500,22 +500,31 @@ VOICED = str.maketrans("カキクケコサシスセソタチツテトハヒフ�
 COMPOUND_VOICING = ("濁", "混合")
 VOICED_OBSTRUENTS = "ガギグゲゴザジズゼゾダヂヅデドバビブベボ"
 COMPOUND_HEADS = ("名詞,普通名詞", "名詞,固有名詞", "接頭辞")
+# the Sino-Japanese halves that do voice after a noun (JSUT: 会社 4 of 4, 所 5 of 7): 保険会社
+# ホケンガイシャ, 研究所 ケンキュージョ
+SINO_JAPANESE_VOICING = ("会社", "所")
 # native nouns UniDic marks as voicing that, after a noun, are a phrase rather than a compound's half
 NOT_COMPOUND_HALVES = ("近く", "勝手")
 
 
+def _takes_rendaku(word):
+    """Whether a word voices as the second half of a compound: a native noun UniDic marks so (its
+    iType), or one of the Sino-Japanese halves that do, without a voiced obstruent already."""
+    noun = (word.origin == "和" and word.pos.startswith("名詞,普通名詞")) or word.surface in SINO_JAPANESE_VOICING
+    return noun and word.initial == "基本形" and word.initial_type.endswith(COMPOUND_VOICING) \
+        and is_kanji(word.surface[0]) and word.surface not in NOT_COMPOUND_HALVES \
+        and not any(c in VOICED_OBSTRUENTS for c in word.said[1:])
+
+
 def _voice_compound_heads(words):
-    """Rendaku (連濁): a native noun that is the second half of a compound written together takes the
+    """Rendaku (連濁): a word that is the second half of a compound written together takes the
     voiced initial its UniDic entry marks (貯金箱 チョキンバコ, 土砂降り ドシャブリ, 誕生日 タンジョービ)
     where MeCab cut the compound in two and gave each half its form alone. Sino-Japanese halves
-    (会社, 所) voice too rarely to guess (JSUT: 7 of 262 after a noun), so they are left alone."""
+    voice too rarely to guess (JSUT: 7 of 262 after a noun) but for 会社 and 所."""
     for k in range(1, len(words)):
         w, before = words[k], words[k - 1]
-        if w.origin == "和" and w.initial == "基本形" and w.initial_type.endswith(COMPOUND_VOICING) \
-                and is_kanji(w.surface[0]) and w.pos.startswith("名詞,普通名詞") \
-                and w.surface not in NOT_COMPOUND_HALVES and before.pos.startswith(COMPOUND_HEADS) \
-                and before.surface and is_kanji(before.surface[-1]) \
-                and not any(c in VOICED_OBSTRUENTS for c in w.said[1:]):
+        if _takes_rendaku(w) and before.pos.startswith(COMPOUND_HEADS) and before.surface \
+                and is_kanji(before.surface[-1]):
             w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
 
 
