@@ -112,6 +112,9 @@ def test_word_without_reading_is_named(tmp_path):
     ("私は", "ワタクシワ", "ワタシワ"), ("私どもとして", "ワタクシドモトシテ", "ワタクシドモトシテ"),
     # a hyphen between words is a gap, not a long vowel; phone numbers are read digit by digit
     ("応力-ひずみ曲線", "オウリョク ヒズミキョクセン", "オーリョク ヒズミキョクセン"),
+    ("において-鼓索", "ニオイテ コサク", "ニオイテ コサク"), ("日本国内", "ニホンコクナイ", "ニホンコクナイ"),
+    # 描く: かく for a picture, えがく otherwise
+    ("絵を描いている", "エオカイテイル", "エオカイテイル"), ("死を描いた", "シオエガイタ", "シオエガイタ"),
     ("４８６ー２４３５です", "ヨンハチロク、ニーヨンサンゴーデス", "ヨンハチロク、ニーヨンサンゴーデス"),
 ])
 def test_mecab_readings(text, spelled, said):

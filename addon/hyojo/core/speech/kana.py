@@ -266,8 +266,9 @@ def _plan_text(text, options):
             while j < n and (is_romaji_letter(norm[j]) or norm[j] in "'-"):
                 j += 1
             i = _add_piece(plan, i, j, None, _read_latin(plan, i, j))
-        elif c == "-" and i > 0 and not is_kana(norm[i - 1]):
-            i = _add_piece(plan, i, i + 1, " ")  # 応力-ひずみ: a hyphen between words, not a long vowel
+        elif c == "-" and i > 0 and not ("\u30a1" <= norm[i - 1] <= "\u30fa"):
+            # 応力-ひずみ, において-鼓索: a hyphen between words; only after katakana is it a long vowel
+            i = _add_piece(plan, i, i + 1, " ")
         elif c in numbers.SYMBOLS:
             i = _add_piece(plan, i, i + 1, plan.kana(numbers.SYMBOLS[c]))
         else:
@@ -467,6 +468,8 @@ def _join_unknown(words):
 SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
 # 母さん 父さん 兄さん 姉さん (お母さん): the family words before さん take their familiar forms
 FAMILY_BEFORE_SAN = {"母": "カア", "父": "トウ", "兄": "ニイ", "姉": "ネエ"}
+# 描く is えがく (depict) but かく when what is drawn is a picture (絵を描く, グラフに描く)
+DRAWN = ("絵", "図", "グラフ", "線", "円", "地図", "漫画", "マンガ", "イラスト")
 # 何時 in kanji asks the hour (ナンジ: the 常用漢字表 gives no いつ for it) but for いつか いつも
 # いつの間に, which are written 何時 too
 ITSU_BEFORE = ("か", "も", "の", "しか", "でも")
@@ -474,7 +477,7 @@ ITSU_BEFORE = ("か", "も", "の", "しか", "でも")
 NANI_BEFORE = ("も", "か", "が", "を", "に")
 # 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
 # (日本人 ニホンジン, 日本語 ニホンゴ, 日本酒 ニホンシュ).
-NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化")
+NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化", "国内", "国外", "国有")
 
 
 UNVOICED = str.maketrans("ガギグゲゴザジズゼゾダヂヅデドバビブベボパピプペポ", "カキクケコサシスセソタチツテトハヒフヘホハヒフヘホ")
@@ -541,6 +544,9 @@ def _context_readings(words):
         elif w.surface in FAMILY_BEFORE_SAN and nxt in ("さん", "様", "ちゃん"):
             w.spelled = FAMILY_BEFORE_SAN[w.surface]
             w.said = numbers.said(w.spelled)
+        elif w.surface.startswith("描") and w.said.startswith("エガ") and k > 0 \
+                and any(v.surface in DRAWN for v in words[max(0, k - 2):k]):
+            w.said, w.spelled = "カ" + w.said[2:], "カ" + w.spelled[2:]  # 絵を描く: draw, かく
         elif w.surface == "何時" and nxt not in ITSU_BEFORE:
             w.said = w.spelled = "ナンジ"
         elif w.surface == "今日" and nxt == "で" and k + 2 < len(words) and words[k + 2].surface == "は":
