@@ -376,7 +376,8 @@ def _merge_numerals(words, dic):
 # them into numeral and counter (三 日 月 ミッカガツ) or reads them as one rarer word
 LEXICAL_NUMERAL_WORDS = {"三日月": "ミカヅキ", "二人三脚": "ニニンサンキャク", "一石二鳥": "イッセキニチョウ",
                          "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ",
-                         "三つ子": "ミツゴ", "四つ子": "ヨツゴ", "五つ子": "イツツゴ"}
+                         "三つ子": "ミツゴ", "四つ子": "ヨツゴ", "五つ子": "イツツゴ", "一晩": "ヒトバン",
+                         "一財産": "ヒトザイサン"}
 LONGEST_LEXICAL = max(len(w) for w in LEXICAL_NUMERAL_WORDS)
 # a date in kanji that UniDic takes for a surname (四月一日 ワタヌキ, 八月一日 ホズミ)
 KANJI_DATE = re.compile("([〇一二三四五六七八九十]+)月([〇一二三四五六七八九十]+)日")
@@ -463,11 +464,15 @@ def _join_unknown(words):
 
 # Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ, in
 # _context_readings),
-# or more colloquially (本当 ホント); いう is said ユー; in speech 明日 is アシタ (アス in writing).
+# or more colloquially (本当 ホント); いう is said ユー; in speech 明日 is アシタ (アス in writing);
+# 町中 is マチジュウ, all over town, more than マチナカ, downtown.
 # Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
-SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ"}
+SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ", "町中": "マチジュー"}
 # 母さん 父さん 兄さん 姉さん (お母さん): the family words before さん take their familiar forms
 FAMILY_BEFORE_SAN = {"母": "カア", "父": "トウ", "兄": "ニイ", "姉": "ネエ"}
+# 中 after a place or a span of time is ジュウ, throughout (世界中, 一日中); after an activity チュウ,
+# during (会議中, 午前中)
+THROUGHOUT = ("世界", "町", "街", "国", "家", "村", "島", "体", "部屋", "学校", "日本", "一日", "日", "一年", "年", "一晩", "晩", "夜")
 # 描く is えがく (depict) but かく when what is drawn is a picture (絵を描く, グラフに描く)
 DRAWN = ("絵", "図", "グラフ", "線", "円", "地図", "漫画", "マンガ", "イラスト")
 # 何時 in kanji asks the hour (ナンジ: the 常用漢字表 gives no いつ for it) but for いつか いつも
@@ -547,6 +552,8 @@ def _context_readings(words):
         elif w.surface.startswith("描") and w.said.startswith("エガ") and k > 0 \
                 and any(v.surface in DRAWN for v in words[max(0, k - 2):k]):
             w.said, w.spelled = "カ" + w.said[2:], "カ" + w.spelled[2:]  # 絵を描く: draw, かく
+        elif w.surface == "中" and w.said == "チュー" and k > 0 and words[k - 1].surface.endswith(THROUGHOUT):
+            w.said, w.spelled = "ジュー", "ジュウ"  # 世界中 throughout the world; 会議中 stays during
         elif w.surface == "何時" and nxt not in ITSU_BEFORE:
             w.said = w.spelled = "ナンジ"
         elif w.surface == "今日" and nxt == "で" and k + 2 < len(words) and words[k + 2].surface == "は":
