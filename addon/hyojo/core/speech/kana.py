@@ -511,6 +511,8 @@ COMPOUND_HEADS = ("名詞,普通名詞", "名詞,固有名詞", "接頭辞")
 # the Sino-Japanese halves that do voice after a noun (JSUT: 会社 4 of 4, 所 5 of 7): 保険会社
 # ホケンガイシャ, 研究所 ケンキュージョ
 SINO_JAPANESE_VOICING = ("会社", "所")
+# ... but these say 所 ショ (as the NHK pronunciation dictionary gives them): 事務所 ジムショ
+SHO_AFTER = ("事務", "裁判", "刑務", "事業", "営業", "製作", "奉行", "発電", "変電", "拘置", "登記")
 # native nouns UniDic marks as voicing that, after a noun, are a phrase rather than a compound's half
 NOT_COMPOUND_HALVES = ("近く", "勝手")
 
@@ -532,7 +534,7 @@ def _voice_compound_heads(words):
     for k in range(1, len(words)):
         w, before = words[k], words[k - 1]
         if _takes_rendaku(w) and before.pos.startswith(COMPOUND_HEADS) and before.surface \
-                and is_kanji(before.surface[-1]):
+                and is_kanji(before.surface[-1]) and not (w.surface == "所" and before.surface in SHO_AFTER):
             w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
 
 
