@@ -1,4 +1,8 @@
-"""The katakana chart: each kana's onset and vowel, shared by the mora splitter and the number reader."""
+"""The katakana chart: each kana's onset and vowel, shared by the mora splitter and the number reader;
+and which characters are kanji, shared by the kana reader and its word corrections."""
+
+# Marks that make the kanji-reading run: iteration marks and ヶ are read with the kanji beside them.
+KANJI_LIKE = "々〆ヶヵ〇"
 
 SMALL_Y = {"ャ": "a", "ュ": "u", "ョ": "o"}
 SMALL_VOWEL = {"ァ": "a", "ィ": "i", "ゥ": "u", "ェ": "e", "ォ": "o"}
@@ -22,3 +26,9 @@ def _kana_table():
 
 
 KANA = _kana_table()
+
+
+def is_kanji(ch):
+    o = ord(ch)
+    return (0x4E00 <= o <= 0x9FFF or 0x3400 <= o <= 0x4DBF or 0xF900 <= o <= 0xFAFF
+            or 0x20000 <= o <= 0x3134F or ch in KANJI_LIKE)

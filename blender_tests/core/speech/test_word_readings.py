@@ -1,0 +1,46 @@
+"""hyojo.core.speech.word_readings: MeCab's words corrected to be read as said (rendaku, numerals
+between words, context readings), checked through read_text with UniDic, spelled and said."""
+import shutil
+
+import pytest
+
+from hyojo.core.speech.dictionary import BY_NAME
+from hyojo.core.speech.kana import Options, read_text
+
+needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["unidic"].installed(),
+                                  reason="needs mecab and unidic-mecab")
+
+
+@needs_unidic
+@pytest.mark.parametrize("text, spelled, said", [
+    # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
+    ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"), ("その川を", "ソノカワオ", "ソノカワオ"),
+    # rendaku: a native noun cut off its compound is voiced (UniDic's iType), unless it already has
+    # a voiced obstruent (Lyman's law: 手鏡 テカガミ)
+    ("貯金箱に入れた", "チョキンバコニイレタ", "チョキンバコニイレタ"), ("誕生日", "タンジョウビ", "タンジョービ"),
+    ("土砂降りの雨", "ドシャブリノアメ", "ドシャブリノアメ"), ("手鏡", "テカガミ", "テカガミ"),
+    ("保険会社は", "ホケンガイシャワ", "ホケンガイシャワ"), ("研究所で", "ケンキュウジョデ", "ケンキュージョデ"),
+    ("事務所", "ジムショ", "ジムショ"), ("裁判所", "サイバンショ", "サイバンショ"),
+    ("労働者", "ロウドウシャ", "ロードーシャ"), ("子供達", "コドモタチ", "コドモタチ"),
+    # context readings: 後に opening a sentence, 山 after a name; 明日 is アシタ as said
+    ("後に王になった", "ノチニオウニナッタ", "ノチニオーニナッタ"), ("その後に", "ソノアトニ", "ソノアトニ"),
+    ("エベレスト山に登る", "エベレストサンニノボル", "エベレストサンニノボル"), ("山に登る", "ヤマニノボル", "ヤマニノボル"),
+    ("明日は晴れ", "アスワハレ", "アシタワハレ"),
+    # 一 before k s t h geminates, h becoming p (numbers.py does the counters)
+    ("一酸化炭素", "イッサンカタンソ", "イッサンカタンソ"), ("一歩", "イッポ", "イッポ"),
+    ("二十一世紀", "ニジュウイッセイキ", "ニジューイッセーキ"), ("一部", "イチブ", "イチブ"), ("一番", "イチバン", "イチバン"),
+    # お + native words, family words before さん, 何時 the hour but 何時か いつか, 今日では nowadays
+    ("御急ぎで", "オイソギデ", "オイソギデ"), ("御社", "オンシャ", "オンシャ"), ("お母さんは", "オカアサンワ", "オカアサンワ"),
+    ("何時ですか", "ナンジデスカ", "ナンジデスカ"), ("何時か", "イツカ", "イツカ"), ("今日では", "コンニチデワ", "コンニチデワ"),
+    ("今日は", "キョウワ", "キョーワ"), ("他に道も", "ホカニミチモ", "ホカニミチモ"),
+    ("私は", "ワタクシワ", "ワタシワ"), ("私どもとして", "ワタクシドモトシテ", "ワタクシドモトシテ"),
+    # 描く: かく for a picture, えがく otherwise
+    ("絵を描いている", "エオカイテイル", "エオカイテイル"), ("死を描いた", "シオエガイタ", "シオエガイタ"),
+    # 中 throughout a place or a time, during an activity
+    ("世界中で", "セカイジュウデ", "セカイジューデ"), ("一日中", "イチニチジュウ", "イチニチジュー"),
+    ("会議中", "カイギチュウ", "カイギチュー"), ("一晩泊まる", "ヒトバントマル", "ヒトバントマル"),
+    ("日本国内", "ニホンコクナイ", "ニホンコクナイ"),
+])
+def test_corrected_readings(text, spelled, said):
+    assert read_text(text, options=Options(spelling=True)).kana == spelled
+    assert read_text(text).kana == said
