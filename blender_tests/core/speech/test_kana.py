@@ -89,12 +89,23 @@ def test_word_without_reading_is_named(tmp_path):
     # particles are read as said in both modes: は -> ワ, へ -> エ, を -> オ; okurigana give MeCab its context
     ("東京へ行った", "トウキョウエイッタ", "トーキョーエイッタ"), ("今日は", "キョウワ", "キョーワ"),
     ("映画を観光", "エイガオカンコウ", "エーガオカンコー"), ("クリスは来た", "クリスワキタ", "クリスワキタ"),
-    # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
-    ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"),
     ("ついタバコを吸う", "ツイタバコオスウ", "ツイタバコオスウ"),  # kana say their own voicing
+    # a hyphen between words is a gap, not a long vowel; phone numbers are read digit by digit
+    ("応力-ひずみ曲線", "オウリョク ヒズミキョクセン", "オーリョク ヒズミキョクセン"),
+    ("において-鼓索", "ニオイテ コサク", "ニオイテ コサク"),
+    ("４８６ー２４３５です", "ヨンハチロク、ニーヨンサンゴーデス", "ヨンハチロク、ニーヨンサンゴーデス"),
 ])
 def test_mecab_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled
+    assert read_text(text).kana == said
+
+
+@needs_mecab
+@pytest.mark.parametrize("text, said", [
+    # kana conjunctions ending in the particle は are said ワ; a は that starts a verb stays ハ
+    ("あるいは、", "アルイワ、"), ("もしくは", "モシクワ"), ("または", "マタワ"), ("はねかえす", "ハネカエス"),
+])
+def test_kana_conjunctions_say_their_particle(text, said):
     assert read_text(text).kana == said
 
 

@@ -10,7 +10,7 @@ import shutil
 import pytest
 
 from hyojo.core.speech.kana import Options, read_text
-from hyojo.core.speech.numbers import kanji_number_value, read_arabic, read_kanji_number, said
+from hyojo.core.speech.numbers import kanji_number_value, read_arabic, read_kanji_number, read_phone_number, said
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 
@@ -44,6 +44,11 @@ COUNTED = """
 1,000円 センエン|1%  イチパーセント|10% ジュッパーセント|50% ゴジュッパーセント|100% ヒャクパーセント
 10パーセント ジュッパーセント|3.5% サンテンゴパーセント|1ヶ月 イッカゲツ|6ヶ月 ロッカゲツ
 10か月 ジュッカゲツ|1服 イップク|1秒 イチビョウ|1番 イチバン|3枚 サンマイ|2倍 ニバイ|1度 イチド
+3日間 ミッカカン|10日間 トオカカン|1日間 イチニチカン|11日間 ジュウイチニチカン
+1台 イチダイ|8台 ハチダイ|1機 イッキ|6機 ロッキ|3巻 サンカン|1巻 イッカン|2脚 ニキャク|1脚 イッキャク
+1隻 イッセキ|1章 イッショウ|6章 ロクショウ|8章 ハッショウ|1周 イッシュウ|10周 ジュッシュウ|1勝 イッショウ
+3勝 サンショウ|1戦 イッセン|5か国 ゴカコク|1か国 イッカコク|10種類 ジュッシュルイ|3号 サンゴウ|20代 ニジュウダイ
+1部 イチブ|1話 イチワ|3両 サンリョウ
 """
 KANJI = """
 八百 ハッピャク|三百 サンビャク|六百 ロッピャク|三千 サンゼン|八千 ハッセン|千 セン|二千十九 ニセンジュウキュウ
@@ -83,6 +88,19 @@ def test_fractions():
     assert read_arabic("3分の1", 0) == ("サンブン", 2) and read_arabic("4分の3", 0) == ("ヨンブン", 2)
 
 
+@pytest.mark.parametrize("text, kana", [
+    ("486-2435", "ヨンハチロク、ニーヨンサンゴー"), ("03-1234-5678", "ゼロサン、イチニーサンヨン、ゴーロクナナハチ"),
+    ("212ー836ー1725", "ニーイチニー、ハチサンロク、イチナナニーゴー"), ("0120-12", "ゼロイチニーゼロ、イチニー"),
+])
+def test_phone_numbers_digit_by_digit(text, kana):
+    assert read_phone_number(text, 0) == (kana, len(text))
+
+
+def test_not_phone_numbers():
+    assert read_phone_number("3-5", 0) is None and read_phone_number("2024", 0) is None
+    assert read_phone_number("1990-2000", 0) is None
+
+
 def test_first_day_after_a_month():
     assert read_arabic("3月1日", 2, after_month=True) == ("ツイタチ", 4)
 
@@ -120,6 +138,10 @@ def test_lowercase_latin_that_is_not_romaji_is_spelled_out_with_a_warning():
     ("八百", "ハッピャク"), ("一本", "イッポン"), ("二人", "フタリ"), ("八日", "ヨーカ"), ("一人", "ヒトリ"),
     ("四月", "シガツ"), ("一緒に", "イッショニ"), ("日曜日に", "ニチヨービニ"), ("三分の一", "サンブンノイチ"), ("十分に", "ジューブンニ"), ("十分後", "ジュップンゴ"),
     ("第一次", "ダイイチジ"), ("日本語", "ニホンゴ"), ("何も", "ナニモ"), ("何の", "ナンノ"),
+    # words whose numerals count nothing, and kanji dates UniDic takes for surnames (ワタヌキ)
+    ("三日月が出た", "ミカヅキガデタ"), ("二人三脚", "ニニンサンキャク"), ("一石二鳥", "イッセキニチョー"),
+    ("三日間", "ミッカカン"), ("四月一日", "シガツツイタチ"), ("八月一日に", "ハチガツツイタチニ"),
+    ("三つ子の中で", "ミツゴノナカデ"), ("もらった五十銭を", "モラッタゴジュッセンオ"),  # 十 geminates ジュッ
 ])
 def test_kanji_numbers_in_sentences(text, kana):
     assert read_text(text).kana == kana

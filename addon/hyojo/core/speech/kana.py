@@ -8,7 +8,8 @@ what they mean (a pause, or an error that names the character and its position).
 MeCab is started for kanji, and for hiragana that may hold a particle or a spelled-out long vowel
 (kana alone never needs it: without MeCab they are read as written); romaji and katakana are read
 here in Python, as written: the user chose that spelling. Kanji are read as said (the dictionary's pronunciation:
-映像 エーゾー, the particle は ワ) unless ``spelling`` asks for the kana as written (エイゾウ).
+映像 エーゾー, the particle は ワ) unless ``spelling`` asks for the kana as written (エイゾウ);
+word_readings.py corrects MeCab's words first (numerals with counters, rendaku, context readings).
 Numbers, capital letters and symbols are read aloud (numbers.py). A word no dictionary knows
 falls back to another dictionary, then to per-kanji readings, then to a pause, each time with a
 warning naming the word and its position; ``strict`` makes those warnings errors.
@@ -19,14 +20,13 @@ from typing import List, Tuple
 
 from ..errors import HyojoError
 from . import dictionary as dictionaries
-from . import numbers
+from . import numbers, word_readings
+from .kana_chart import is_kanji
 
 VOWELS = "aiueo"
 VOWEL_KANA = {"a": "ア", "i": "イ", "u": "ウ", "e": "エ", "o": "オ"}
 MACRONS = {"ā": "a", "ī": "i", "ū": "u", "ē": "e", "ō": "o",
            "â": "a", "î": "i", "û": "u", "ê": "e", "ô": "o"}
-# Marks that make the kanji-reading run: iteration marks and ヶ are read with the kanji beside them.
-KANJI_LIKE = "々〆ヶヵ〇"
 
 
 def _syllables():
@@ -85,12 +85,6 @@ class Reading:
     def add(self, kana, start, end):
         self.kana += kana
         self.spans.extend([(start, end)] * len(kana))
-
-
-def is_kanji(ch):
-    o = ord(ch)
-    return (0x4E00 <= o <= 0x9FFF or 0x3400 <= o <= 0x4DBF or 0xF900 <= o <= 0xFAFF
-            or 0x20000 <= o <= 0x3134F or ch in KANJI_LIKE)
 
 
 def is_kana(ch):
@@ -252,6 +246,9 @@ def _plan_text(text, options):
             elif not options.spelling and (_may_hold_particle(norm, i, j) or _has_long_vowel_spelling(norm[i:j])):
                 plan.particle_runs.append((i, norm[i:j], spans[i:j]))
             i = j
+        elif "0" <= c <= "9" and numbers.read_phone_number(norm, i):
+            spelled, j = numbers.read_phone_number(norm, i)
+            i = _add_piece(plan, i, j, plan.kana(spelled))
         elif "0" <= c <= "9":
             spelled, j = numbers.read_arabic(norm, i, after_month=norm[:i].endswith("月"))
             if j < n - 1 and norm[j] in "~〜" and "0" <= norm[j + 1] <= "9":
@@ -262,6 +259,9 @@ def _plan_text(text, options):
             while j < n and (is_romaji_letter(norm[j]) or norm[j] in "'-"):
                 j += 1
             i = _add_piece(plan, i, j, None, _read_latin(plan, i, j))
+        elif c == "-" and i > 0 and not ("\u30a1" <= norm[i - 1] <= "\u30fa"):
+            # 応力-ひずみ, において-鼓索: a hyphen between words; only after katakana is it a long vowel
+            i = _add_piece(plan, i, i + 1, " ")
         elif c in numbers.SYMBOLS:
             i = _add_piece(plan, i, i + 1, plan.kana(numbers.SYMBOLS[c]))
         else:
@@ -278,6 +278,13 @@ def _only_longer(written, said):
     """Whether the pronunciation only holds vowels the kana spell out (ソウ -> ソー)."""
     return len(written) == len(said) and "ー" in said and all(
         w == s or (s == "ー" and w in "ウイオエ") for w, s in zip(written, said))
+
+
+def _ends_in_particle(written, said):
+    """Whether the pronunciation only says a final は/へ as the particle, ワ/エ: conjunctions and
+    adverbs that end in one (あるいは アルイワ, もしくは, または, では)."""
+    return len(written) == len(said) > 1 and written[:-1] == said[:-1] and (written[-1], said[-1]) in (
+        ("ハ", "ワ"), ("ヘ", "エ"))
 
 
 def _may_hold_particle(norm, i, j):
@@ -319,67 +326,6 @@ def _read_latin(plan, i, j):
     return piece
 
 
-def _merge_numerals(words, dic):
-    """Numerals the dictionary cut into digits (八 百) or that carry a counter (一 本, 八 日) -> one
-    word read by numbers.py, with the sound changes dictionaries miss (ハッピャク, イッポン, ヨウカ)."""
-    out, k = [], 0
-    while k < len(words):
-        j = k
-        while j < len(words) and words[j].pos.startswith(dic.numeral if dic else "名詞,数") \
-                and numbers.kanji_number_value(words[j].surface) is not None:
-            j += 1
-        if j == k:
-            out.append(words[k])
-            k += 1
-            continue
-        numeral = "".join(w.surface for w in words[k:j])
-        counter = _counter_after(words, j, numeral)
-        after_month = bool(out) and out[-1].surface.endswith("月")
-        if j - k == 1 and counter is None:
-            out.append(words[k])
-            k += 1
-            continue
-        if counter == "分" and j + 1 < len(words) and words[j + 1].surface == "の" \
-                and numbers.kanji_number_value(numeral) is not None:
-            kana = numbers.fraction_kana(numbers.kanji_number_value(numeral))
-        else:
-            kana = numbers.read_kanji_number(numeral, counter, after_month)
-        end = j + (1 if counter else 0)
-        if kana is None:
-            out.extend(words[k:end])
-        else:
-            out.append(dictionaries.Word(numeral + (counter or ""), kana, numbers.said(kana), "名詞,数"))
-        k = end
-    return out
-
-
-# 十分 before these is the adjective "enough" (ジュウブン), not ten minutes
-ENOUGH_BEFORE = ("に", "な", "だ", "で", "です", "では", "だっ")
-# a numeral read before these keeps its full form (一次 イチジ, not UniDic's イッジ): only
-# k s t h p geminate
-GEMINATING = "カキクケコサシスセソタチツテトハヒフヘホパピプペポ"
-FULL_FORM = {"イッ": "イチ", "ロッ": "ロク", "ハッ": "ハチ", "ジュッ": "ジュウ", "ヒャッ": "ヒャク"}
-
-
-def _counter_after(words, j, numeral):
-    """The counter of COUNTERS that follows a numeral at words[j], or None: not 分 in 十分に
-    (enough)."""
-    if j >= len(words) or words[j].surface not in numbers.COUNTERS:
-        return None
-    nxt = words[j + 1].surface if j + 1 < len(words) else ""
-    if words[j].surface == "分" and numeral == "十" and nxt in ENOUGH_BEFORE:
-        return None
-    return words[j].surface
-
-
-def _full_numerals(words):
-    """UniDic's geminate numeral forms (イッ) before a word that does not start with k s t h p."""
-    for k, w in enumerate(words[:-1]):
-        following = words[k + 1].said[:1]
-        if w.pos.startswith("名詞,数") and w.said in FULL_FORM and following and following not in GEMINATING:
-            w.said = w.spelled = FULL_FORM[w.said]
-
-
 def _join_unknown(words):
     """Neighbouring words without a reading become one (去 々 -> 去々), so a fallback reads them
     together and 々 can repeat the kanji before it."""
@@ -393,53 +339,10 @@ def _join_unknown(words):
     return out
 
 
-# Words UniDic pronounces otherwise than most speakers do today: more formally (私 ワタクシ),
-# or more colloquially (本当 ホント); いう is said ユー.
-# Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
-SAID_AS = {"私": "ワタシ", "本当": "ホントー", "いう": "ユー", "言う": "ユー"}
-# 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
-NANI_BEFORE = ("も", "か", "が", "を", "に")
-# 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
-# (日本人 ニホンジン, 日本語 ニホンゴ, 日本酒 ニホンシュ).
-NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化")
-
-
-UNVOICED = str.maketrans("ガギグゲゴザジズゼゾダヂヅデドバビブベボパピプペポ", "カキクケコサシスセソタチツテトハヒフヘホハヒフヘホ")
-# After these (or at the start of a run) no word is the second half of a compound
-NOT_COMPOUNDING = ("助詞", "助動詞", "補助記号", "接続詞", "感動詞")
-
-
-def _unvoice_word_starts(words):
-    """UniDic sometimes picks the voiced form a word takes inside a compound (川 ガワ, as in 小川)
-    where nothing precedes it to compound with: at the start of a run or after a particle, the
-    first kana is unvoiced again (川に カワニ)."""
-    for k, w in enumerate(words):
-        # only kanji: written kana already say whether they are voiced (タ|バコ is a mis-cut タバコ)
-        if w.initial in ("濁音形", "半濁音形") and is_kanji(w.surface[0]) \
-                and (k == 0 or words[k - 1].pos.startswith(NOT_COMPOUNDING)):
-            w.spelled, w.said = (r[:1].translate(UNVOICED) + r[1:] for r in (w.spelled, w.said))
-
-
-def _context_readings(words):
-    """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
-    particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
-    cut in two by UniDic) is ビ."""
-    for k, w in enumerate(words):
-        nxt = words[k + 1].surface if k + 1 < len(words) else ""
-        if w.surface == "何" and nxt in NANI_BEFORE:
-            w.said = w.spelled = "ナニ"
-        elif w.surface == "他" and nxt == "の":
-            w.said = w.spelled = "ホカ"
-        elif w.surface == "日本" and nxt in NIHON_BEFORE:
-            w.said = w.spelled = "ニホン"
-        elif w.surface == "日" and k > 0 and words[k - 1].surface.endswith("曜") and w.spelled == "ヒ":
-            w.said = w.spelled = "ビ"
-
-
 def _word_kana(word, spelling):
     if spelling:
         return _merge_reading(word.spelled, word.said)
-    return SAID_AS.get(word.surface, word.said)
+    return word_readings.SAID_AS.get(word.surface, word.said)
 
 
 def _fallback_readings(surfaces, main, options):
@@ -490,7 +393,7 @@ def _read_kanji_runs(plans, options):
         if any(not particles for _, _, particles in runs):
             raise
         return  # kana alone never needs MeCab: without it they are read as written
-    results = [_merge_numerals(words, main) for words in results]
+    results = [word_readings.merge_numerals(words, main) for words in results]
     for words in results:
         for w in words:
             if w.spelled and not _all_kana(w.spelled):
@@ -499,13 +402,11 @@ def _read_kanji_runs(plans, options):
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
     for words in results:
-        _full_numerals(words)
-        _unvoice_word_starts(words)
-        _context_readings(words)
+        word_readings.correct(words)
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
             words = [w if w.pos.startswith("助詞") or _only_longer(to_katakana(w.surface), w.said)
-                     or w.surface in SAID_AS
+                     or _ends_in_particle(to_katakana(w.surface), w.said) or w.surface in word_readings.SAID_AS
                      else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
 

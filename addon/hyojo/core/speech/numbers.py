@@ -48,6 +48,11 @@ COUNTERS = {
     "割": ("ワリ", ""), "つ": ("", ""), "個目": ("コメ", "k"), "番目": ("バンメ", ""), "人目": ("ニンメ", ""),
     "%": ("パーセント", "p"), "％": ("パーセント", "p"), "パーセント": ("パーセント", "p"), "キロ": ("キロ", "k"), "メートル": ("メートル", ""),
     "センチ": ("センチ", "s"), "ページ": ("ページ", ""), "ドル": ("ドル", ""), "歳代": ("サイダイ", "s"),
+    "台": ("ダイ", ""), "機": ("キ", "k"), "巻": ("カン", "k"), "脚": ("キャク", "k"), "期": ("キ", "k"),
+    "局": ("キョク", "k"), "か国": ("カコク", "k"), "ヶ国": ("カコク", "k"), "カ国": ("カコク", "k"),
+    "隻": ("セキ", "s"), "章": ("ショウ", "s"), "室": ("シツ", "s"), "席": ("セキ", "s"), "周": ("シュウ", "s"),
+    "勝": ("ショウ", "s"), "戦": ("セン", "s"), "種類": ("シュルイ", "s"), "号": ("ゴウ", ""), "代": ("ダイ", ""),
+    "部": ("ブ", ""), "両": ("リョウ", ""), "話": ("ワ", ""),
 }
 LONGEST_COUNTER = max(len(c) for c in COUNTERS)
 # 4 and 7 and 9 before these counters
@@ -129,8 +134,8 @@ def _counted(n, counter, after_month=False):
     reading, row = COUNTERS[counter]
     if counter == "人" and n in (1, 2):
         return ("ヒトリ", "フタリ")[n - 1]
-    if counter in ("日",) and n in NATIVE_DAYS:
-        return NATIVE_DAYS[n]
+    if counter in ("日", "日間") and n in NATIVE_DAYS:
+        return NATIVE_DAYS[n] + ("カン" if counter == "日間" else "")  # 三日間 ミッカカン
     if counter == "日" and n == 1:
         return "ツイタチ" if after_month else "イチニチ"
     if counter == "つ":
@@ -189,6 +194,25 @@ def _vowel_of(kana):
     if kana in SMALL_VOWEL:
         return SMALL_VOWEL[kana]
     return KANA.get(kana, ("", None))[1]
+
+
+# Digit groups joined by hyphens (a phone number, 486-2435) are read digit by digit with a pause
+# between groups, and the one-mora digits 2 and 5 are lengthened to two (ニー, ゴー), as phone
+# numbers are said (NHK 日本語発音アクセント新辞典, appendix on numerals).
+# Three groups, or two that start with 0 or are a local number (486-2435): not a range of
+# years (1990-2000).
+PHONE_NUMBER = re.compile(r"\d{2,}[-ー－]\d{2,}(?:[-ー－]\d{2,})+|0\d+[-ー－]\d{2,}|\d{3}[-ー－]\d{4}(?!\d)")
+PHONE_DIGITS = DIGITS[:2] + ("ニー",) + DIGITS[3:5] + ("ゴー",) + DIGITS[6:]
+
+
+def read_phone_number(text, at):
+    """(spelled kana with 、 between groups, end index) for a hyphenated digit string at text[at],
+    else None."""
+    m = PHONE_NUMBER.match(text, at)
+    if not m:
+        return None
+    groups = re.split("[-ー－]", m.group())
+    return "、".join("".join(PHONE_DIGITS[int(d)] for d in g) for g in groups), m.end()
 
 
 def read_arabic(text, at, after_month=False):
