@@ -23,10 +23,10 @@ def face(keyed_face):
 
 
 def curves(action):
-    """(frames, weights (n, 7)) read back from the action's F-curves, at every keyed frame."""
+    """(frames, weights (n, 7)) read back from the action's F-curves, at every frame it spans."""
     fcurves = {fc.data_path.split('"')[1]: fc for fc in action.fcurves}
-    first = fcurves["a"]
-    frames = np.array([k.co[0] for k in first.keyframe_points])
+    first, last = action.frame_range
+    frames = np.arange(int(round(first)), int(round(last)) + 1)
     weights = np.stack([[fcurves[e].evaluate(f) for e in LEARNT_EXPRESSIONS] for f in frames])
     return frames, weights
 

@@ -13,10 +13,11 @@ from .export import export_gltf
 from .model import build_model, load_model
 from .render import add_face_parts, parts_missing_reason, render_clip, render_contact_sheet, setup_render
 from .speech import (animate_espeak, animate_expression, animate_lab, animate_recording, animate_script,
-                     animate_text, animate_timeline, animate_voicevox, bake_shapes)
+                     animate_text, animate_timeline, animate_voicevox, bake_shapes, next_start_frame)
 
 __all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "animate_espeak", "animate_expression",
            "animate_lab", "animate_recording", "animate_script", "animate_text", "animate_timeline",
            "animate_voicevox", "bake_shapes", "binding_of", "bpy_path", "build_model", "export_gltf", "fit_face",
-           "landmark_name", "landmarks_from_empties", "load_model", "parts_missing_reason", "register_face",
+           "landmark_name", "landmarks_from_empties", "load_model", "next_start_frame", "parts_missing_reason",
+           "register_face",
            "render_clip", "render_contact_sheet", "setup_render", "update_expression_key"]

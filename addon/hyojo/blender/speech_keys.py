@@ -29,12 +29,38 @@ def write_linear_keys(fcurves, key_name, frames, values):
     return fcurve
 
 
-def weights_action(name, frames, weights, key_names):
-    """A Key Action keying weights (n, channels) at `frames` on the keys `key_names`, linearly."""
+def write_bezier_keys(fcurves, key_name, keys):
+    """One F-curve on shape key `key_name`'s value from a core ChannelKeys: Bezier keys with flat,
+    free handles of the planned lengths (Blender keeps free handles as written)."""
+    n = len(keys.frames)
+    fcurve = fcurves.new('key_blocks["%s"].value' % key_name)
+    points = fcurve.keyframe_points
+    points.add(n)
+    # foreach_set ignores enum properties: the types are set per key (a few dozen keys, not vertices),
+    # before the handles, so Blender does not recompute them
+    for point in points:
+        point.interpolation = "BEZIER"
+        point.handle_left_type = point.handle_right_type = "FREE"
+    for attribute, frames in (("co", keys.frames), ("handle_left", keys.frames - keys.left),
+                              ("handle_right", keys.frames + keys.right)):
+        co = np.empty(2 * n, np.float32)
+        co[0::2] = frames
+        co[1::2] = keys.values
+        points.foreach_set(attribute, co)
+    fcurve.update()
+    return fcurve
+
+
+def weights_action(name, frames, weights, key_names, channel_keys=None):
+    """A Key Action on the keys `key_names`: the editable Bezier keys `channel_keys` (one core
+    ChannelKeys per key), or else weights (n, channels) keyed linearly at every one of `frames`."""
     action = key_action(name)
     fcurves = action_fcurves(action)
     for c, key_name in enumerate(key_names):
-        write_linear_keys(fcurves, key_name, frames, weights[:, c])
+        if channel_keys is not None:
+            write_bezier_keys(fcurves, key_name, channel_keys[c])
+        else:
+            write_linear_keys(fcurves, key_name, frames, weights[:, c])
     return action
 
 
@@ -60,10 +86,10 @@ def peak_frames(key):
     worth a picture each (a contact sheet's tiles)."""
     frames = []
     for _track, strip in utterance_strips(key):
-        fcurves = list(action_fcurves(strip.action))
-        for k in range(len(fcurves[0].keyframe_points)):
-            if max(fc.keyframe_points[k].co[1] for fc in fcurves) > FULL_WEIGHT:
-                frames.append(int(strip.frame_start + fcurves[0].keyframe_points[k].co[0]))
+        for fcurve in action_fcurves(strip.action):
+            co = np.empty(2 * len(fcurve.keyframe_points), np.float32)
+            fcurve.keyframe_points.foreach_get("co", co)
+            frames.extend(int(strip.frame_start + f) for f in co[0::2][co[1::2] > FULL_WEIGHT])
     return sorted(set(frames))
 
 
@@ -97,14 +123,15 @@ def remove_utterances(key, first_frame, last_frame):
     return removed
 
 
-def key_utterance(obj, frames, weights, key_names, start_frame, label):
-    """Keys `weights` (n, channels) at `frames` (from 0) on the keys `key_names` as a new Action,
-    placed as an NLA strip at `start_frame`. Returns the strip."""
+def key_utterance(obj, frames, weights, key_names, start_frame, label, channel_keys=None):
+    """Keys `weights` (n, channels) at `frames` (from 0) on the keys `key_names` (or the editable
+    `channel_keys`) as a new Action, placed as an NLA strip at `start_frame`. Returns the strip.
+    The utterances it overlaps go first, so a re-animated one keeps its name."""
     key = obj.data.shape_keys
-    action = weights_action("Hyojo: %s" % label, frames, weights, key_names)
+    remove_utterances(key, start_frame + frames[0], start_frame + frames[-1])
+    action = weights_action("Hyojo: %s" % label, frames, weights, key_names, channel_keys)
     action[UTTERANCE_TAG] = label
     ad = key.animation_data or key.animation_data_create()
-    remove_utterances(key, start_frame + frames[0], start_frame + frames[-1])
     for name in key_names:  # outside utterances the mouth rests at neutral
         key.key_blocks[name].value = 0.0
     tracks = [t for t in ad.nla_tracks if t.name.startswith(TRACK_NAME)]
@@ -121,6 +148,24 @@ def key_utterance(obj, frames, weights, key_names, start_frame, label):
     strip.extrapolation = "NOTHING"
     strip.blend_type = "REPLACE"
     return strip
+
+
+def remove_speech(key):
+    """Removes every Hyojo utterance strip on `key` with its Action, and Hyojo's speech tracks
+    left empty; returns how many strips went. For when the keys they drive are removed."""
+    if key is None:
+        return 0
+    removed = remove_utterances(key, float("-inf"), float("inf"))
+    if key.animation_data is not None:
+        for track in [t for t in key.animation_data.nla_tracks if t.name.startswith(TRACK_NAME) and not t.strips]:
+            key.animation_data.nla_tracks.remove(track)
+    return removed
+
+
+def next_start_frame(key, gap_frames, default):
+    """The frame after the last Hyojo utterance on `key` plus `gap_frames`, or `default` when none."""
+    spoken = utterance_range(key)
+    return default if spoken is None else spoken[1] + 1 + int(gap_frames)
 
 
 def key_baked(obj, frames, shapes, start_frame, label):

@@ -37,3 +37,14 @@ def test_add_landmarks_roughly_in_place_and_only_once(scene, mesh_db, mesh_db_di
     children = len(obj.children)
     assert bpy.ops.hyojo.add_landmarks() == {"FINISHED"}
     assert len(obj.children) == children
+
+
+def test_remove_hyojo_keys_takes_the_speech_strips_along(scene, model_path, mesh_db):
+    import hyojo.api as api
+    from hyojo.blender import speech_keys
+    obj = face_object(mesh_db)
+    api.add_expression_shape_keys(obj, api.load_model(model_path))
+    api.animate_text(obj, "あいうえお", start_frame=10)
+    assert bpy.ops.hyojo.remove_expression_keys() == {"FINISHED"}
+    assert not speech_keys.utterance_strips(obj.data.shape_keys)
+    assert not [a for a in bpy.data.actions if speech_keys.UTTERANCE_TAG in a]

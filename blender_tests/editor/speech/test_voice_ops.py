@@ -22,7 +22,7 @@ def test_voice_choices_espeak_and_recording(face, tmp_path):
     from hyojo.blender.speech_keys import utterance_strips
     bpy.context.view_layer.objects.active = face
     s = bpy.context.scene.hyojo_speech
-    s.source, s.text, s.start_frame, s.voice_rate = "ESPEAK", "ブラジル", 2000, 160
+    s.source, s.text, s.start, s.start_frame, s.voice_rate = "ESPEAK", "ブラジル", "FRAME", 2000, 160
     s.audio_file = str(tmp_path / "brazil.wav")
     assert bpy.ops.hyojo.animate_speech() == {"FINISHED"}
     assert (tmp_path / "brazil.wav").exists() and len(sound_strips_at(2000)) == 1
@@ -44,7 +44,7 @@ def test_voice_choices_espeak_and_recording(face, tmp_path):
 def test_espeak_without_a_file_writes_beside_the_blend_or_in_temp(face):
     bpy.context.view_layer.objects.active = face
     s = bpy.context.scene.hyojo_speech
-    s.source, s.text, s.start_frame, s.audio_file = "ESPEAK", "えいぞう", 3200, ""
+    s.source, s.text, s.start, s.start_frame, s.audio_file = "ESPEAK", "えいぞう", "FRAME", 3200, ""
     assert bpy.ops.hyojo.animate_speech() == {"FINISHED"}
     (strip,) = sound_strips_at(3200)
     assert strip.sound.filepath.endswith("hyojo_voice_3200.wav")

@@ -27,7 +27,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from ..easing import ease_array
+from ..easing import LINEAR_BELOW_A, ease_array, native_a
 from ..errors import HyojoError
 from ..expressions import LEARNT_EXPRESSIONS
 
@@ -46,6 +46,9 @@ SHORT_PAUSE_SHARE = 0.5     # the share of the previous shape a short pause keep
 LEAD_SECONDS = 0.1          # planned speech starts this long after the utterance's first (neutral) frame
 TAIL_SECONDS = 0.2          # and closes to neutral over this long after its last mora
 PRIORITY = {"vowel": 3, "closure": 2, "rounded": 1, "hold": 1, "rest": 0}
+# No key may move by more than this share of its 0-1 range from one frame to the next: a closure
+# or a vowel onset then takes at least two frames (41.7 ms at 24 fps), and no single frame pops.
+MAX_STEP = 0.6
 
 
 @dataclass
@@ -55,6 +58,7 @@ class Target:
     kind: str              # vowel | closure | rounded | hold | rest
     mora: int = -1         # index of the mora it belongs to (-1: the edges)
     frame: int = 0         # after snapping
+    ease_a: Optional[float] = None   # the transition to the next target's own sigmoid (None: the track's)
 
 
 def _vowel(v, share=1.0):
@@ -119,6 +123,75 @@ def snap_targets(targets, fps):
     return kept
 
 
+def _largest_step(span, easing, a):
+    """The largest share of a transition one frame covers when it spans `span` frames."""
+    return float(np.diff(ease_array(np.arange(span + 1) / span, easing, a)).max())
+
+
+def _change(targets, k):
+    return float(np.abs(targets[k + 1].weights - targets[k].weights).max())
+
+
+def _pops(targets, k, max_step):
+    """Whether targets[k] -> targets[k + 1] would move a key by more than max_step in its one frame."""
+    return targets[k + 1].frame - targets[k].frame == 1 and _change(targets, k) > max_step + 1e-9
+
+
+def limit_steps(targets, easing="sigmoid", a=None, max_step=MAX_STEP):
+    """Snapped targets with no key moving by more than `max_step` between two frames.
+
+    A one-frame transition that changes a key by more: one of its targets moves a frame away (the
+    earlier back first: the lips anticipate the next sound), or, with no room, the less important
+    is dropped. A longer one whose sigmoid is too steep in its middle frame (3 frames at a = 10
+    cover 0.69 in the middle one) gets a gentler sigmoid of its own (``ease_a``); 2 frames always
+    cover half each. The first rest stays at frame 0, the closing rest may move on."""
+    targets = list(targets)
+    for _ in range(4 * len(targets)):
+        bad = next((k for k in range(len(targets) - 1) if _pops(targets, k, max_step)), None)
+        if bad is None:
+            break
+        if not _spread(targets, bad, max_step):
+            drop = bad if PRIORITY[targets[bad].kind] < PRIORITY[targets[bad + 1].kind] else bad + 1
+            if drop in (0, len(targets) - 1):   # the edges stay; the rest of the utterance moves on a frame
+                for t in targets[bad + 1:]:
+                    t.frame += 1
+            else:
+                del targets[drop]
+    if easing == "sigmoid":
+        for k in range(len(targets) - 1):
+            targets[k].ease_a = _gentle_a(targets[k + 1].frame - targets[k].frame, _change(targets, k), a, max_step)
+    return targets
+
+
+def _spread(targets, k, max_step):
+    """Moves targets[k] a frame back or targets[k + 1] a frame on, if its other neighbour leaves room
+    (the transition on that side does not then pop)."""
+    last = len(targets) - 1
+    for moved, step in ((k, -1), (k + 1, 1)):
+        other = moved + step   # the neighbour on the side it moves to
+        if moved == 0:
+            continue
+        targets[moved].frame += step
+        if other > last or (targets[other].frame != targets[moved].frame
+                            and not _pops(targets, min(moved, other), max_step)):
+            return True
+        targets[moved].frame -= step
+    return False
+
+
+def _gentle_a(span, change, a, max_step, iterations=30):
+    """The sigmoid coefficient for a `span`-frame transition changing a key by `change`: `a`, or the
+    steepest gentler one whose largest frame step stays within max_step (None: `a` itself)."""
+    if span < 3 or change * _largest_step(span, "sigmoid", a) <= max_step:
+        return None
+    a = float(native_a() if a is None else a)
+    lo, hi = LINEAR_BELOW_A, a   # the linear end covers 1/span <= 1/3 a frame
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if change * _largest_step(span, "sigmoid", mid) <= max_step else (lo, mid)
+    return lo
+
+
 @dataclass
 class MouthTrack:
     frames: np.ndarray       # (n,) frames from 0 (the utterance start)
@@ -141,7 +214,7 @@ def expression_track(expression, hold_seconds, fps, ramp_seconds=EXPRESSION_RAMP
     times = [0.0, ramp_seconds, ramp_seconds + hold_seconds, 2 * ramp_seconds + hold_seconds]
     targets = [Target(t, w if 0 < k < 3 else np.zeros(len(CHANNELS)), "vowel" if 0 < k < 3 else "rest")
                for k, t in enumerate(times)]
-    targets = snap_targets(targets, fps)
+    targets = limit_steps(snap_targets(targets, fps), easing, a)
     return _sample(targets, easing, a)
 
 
@@ -151,7 +224,11 @@ def _sample(targets, easing, a):
     frames = np.arange(int(key_frames[0]), int(key_frames[-1]) + 1)
     segment = np.clip(np.searchsorted(key_frames, frames, side="right") - 1, 0, len(targets) - 2)
     span = key_frames[segment + 1] - key_frames[segment]
-    p = ease_array((frames - key_frames[segment]) / span, easing, a)[:, None]
+    t = (frames - key_frames[segment]) / span
+    p = ease_array(t, easing, a)
+    for k in {k for k, target in enumerate(targets[:-1]) if target.ease_a is not None}:
+        p[segment == k] = ease_array(t[segment == k], easing, targets[k].ease_a)   # a few gentler transitions
+    p = p[:, None]
     return MouthTrack(frames, key_weights[segment] + p * (key_weights[segment + 1] - key_weights[segment]), targets)
 
 
@@ -159,7 +236,7 @@ def mouth_track(timeline, easing="sigmoid", a=None, smile: Optional[np.ndarray] 
     """Per-frame key values for a timeline. ``smile``: a smile strength per frame (or a number)."""
     if not timeline.morae:
         raise HyojoError("nothing to say: the text has no morae")
-    track = _sample(snap_targets(mouth_targets(timeline), timeline.fps), easing, a)
+    track = _sample(limit_steps(snap_targets(mouth_targets(timeline), timeline.fps), easing, a), easing, a)
     frames, weights, targets = track.frames, track.weights, track.targets
     if smile is not None:
         s = np.clip(np.broadcast_to(np.asarray(smile, float), frames.shape), 0.0, 1.0)[:, None]

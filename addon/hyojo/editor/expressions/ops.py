@@ -3,7 +3,7 @@ import bpy
 import numpy as np
 
 from ... import api
-from ...blender import mesh_arrays, shape_keys
+from ...blender import mesh_arrays, shape_keys, speech_keys
 from ...blender.landmarks import add_landmark_empty, landmark_name, landmarks_from_empties
 from ...core.fit.face_fit import FRAME_LANDMARKS, similarity_fit
 from ..common import FaceOperator, Progress, report_failure
@@ -48,14 +48,16 @@ class HYOJO_OT_add_expression_keys(_ObjectModeFaceOperator):
 
 
 class HYOJO_OT_remove_expression_keys(_ObjectModeFaceOperator):
-    """Remove the shape keys Hyojo made (the object's other keys stay)"""
+    """Remove the shape keys Hyojo made and the speech strips that key them (the object's other keys stay)"""
     bl_idname = "hyojo.remove_expression_keys"
     bl_label = "Remove Hyojo Keys"
     bl_options = {"REGISTER", "UNDO"}
 
     def execute(self, context):
-        count = shape_keys.remove_keys(context.active_object)
-        self.report({"INFO"}, "Removed %d keys" % count)
+        obj = context.active_object
+        strips = speech_keys.remove_speech(obj.data.shape_keys)
+        count = shape_keys.remove_keys(obj)
+        self.report({"INFO"}, "Removed %d keys and %d speech strips" % (count, strips))
         return {"FINISHED"}
 
 

@@ -18,33 +18,34 @@ class HYOJO_OT_animate_speech(FaceOperator):
     def execute(self, context):
         s = context.scene.hyojo_speech
         obj = context.active_object
-        options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming)
+        options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming, per_frame=s.baked)
         sound = s.audio_file or None
+        start = s.start_frame if s.start == "FRAME" else (api.next_start_frame(obj) or s.start_frame)
         try:
             s.reading_warnings = ""
             if s.source == "SCRIPT":
-                return self._report_script(s, api.animate_script(obj, s.timing_file, s.start_frame,
+                return self._report_script(s, api.animate_script(obj, s.timing_file, start,
                                                                  spelling=s.spelling, **options))
             if s.source == "TEXT":
-                result = api.animate_text(obj, s.text, s.start_frame, rate=s.rate, smile=s.smile, sound=sound,
+                result = api.animate_text(obj, s.text, start, rate=s.rate, smile=s.smile, sound=sound,
                                           spelling=s.spelling, **options)
                 self._report_warnings(s, result["warnings"])
             elif s.source == "ESPEAK":
-                result = api.animate_espeak(obj, s.text, s.audio_file or _default_voice_path(s.start_frame),
-                                            s.start_frame, rate=s.voice_rate, pitch=s.voice_pitch, smile=s.smile,
+                result = api.animate_espeak(obj, s.text, s.audio_file or _default_voice_path(start),
+                                            start, rate=s.voice_rate, pitch=s.voice_pitch, smile=s.smile,
                                             spelling=s.spelling, **options)
                 self._report_warnings(s, result["warnings"])
             elif s.source == "RECORDING":
                 if not s.audio_file:
                     raise HyojoError("choose the recording (a WAV of the text) under Audio")
-                result = api.animate_recording(obj, s.audio_file, s.text, s.start_frame, smile=s.smile,
+                result = api.animate_recording(obj, s.audio_file, s.text, start, smile=s.smile,
                                                spelling=s.spelling, **options)
                 self._report_warnings(s, result["warnings"])
             elif s.source == "VOICEVOX":
-                result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
+                result = api.animate_voicevox(obj, api.bpy_path(s.timing_file), sound, start, smile=s.smile,
                                               **options)
             else:
-                result = api.animate_lab(obj, api.bpy_path(s.timing_file), sound, s.start_frame, smile=s.smile,
+                result = api.animate_lab(obj, api.bpy_path(s.timing_file), sound, start, smile=s.smile,
                                          **options)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)

@@ -1,7 +1,10 @@
 """Sidebar section Animate."""
 import bpy
 
+from ... import api
 from ..common import SidebarPanel
+
+iface_ = bpy.app.translations.pgettext_iface
 
 
 class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
@@ -25,9 +28,13 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         if s.source != "SCRIPT":
             layout.prop(s, "audio_file")
             layout.prop(s, "smile")
-        row = layout.row(align=True)
-        row.prop(s, "start_frame")
-        row.prop(s, "easing_a")
+        layout.prop(s, "start")
+        if s.start == "FRAME" or context.active_object is None or api.next_start_frame(context.active_object) is None:
+            layout.prop(s, "start_frame")
+        else:
+            layout.label(text=iface_("Starts at frame %d") % api.next_start_frame(context.active_object))
+        layout.prop(s, "easing_a")
+        layout.prop(s, "baked")
         if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")

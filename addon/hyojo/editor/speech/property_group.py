@@ -23,11 +23,22 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
     text: bpy.props.StringProperty(name="Text", default="だいがく", description="Kana, romaji or kanji")
     rate: bpy.props.FloatProperty(name="Rate", default=MORAE_PER_SECOND_DEFAULT, min=1.0, max=20.0,
                                   description="Morae per second (everyday Japanese about 8, careful speech 5-6)")
-    easing_a: bpy.props.FloatProperty(name="Easing a", default=10.0, min=0.01, max=60.0,
-                                      description="Sigmoid coefficient of the transitions (paper eq. 4)")
+    easing_a: bpy.props.FloatProperty(name="Ease In/Out", default=10.0, min=0.01, max=60.0,
+                                      description="How slowly each mouth shape starts and settles: higher holds "
+                                                  "each shape longer and moves faster between them (10 is natural)")
     smile: bpy.props.FloatProperty(name="Smile", default=0.0, min=0.0, max=1.0,
                                    description="Closed smile layered over the speech")
-    start_frame: bpy.props.IntProperty(name="Start Frame", default=1)
+    start: bpy.props.EnumProperty(name="Start", default="AFTER_LAST", items=[
+        ("AFTER_LAST", "After the Last", "Start half a second after the face's last Hyojo utterance "
+                                         "(at Start Frame when it has none)"),
+        ("FRAME", "At Frame", "Start at Start Frame; an utterance already there is replaced")],
+        description="Where the next utterance starts")
+    start_frame: bpy.props.IntProperty(name="Start Frame", default=1,
+                                       description="The frame the utterance starts on (with At Frame, or when the "
+                                                   "face has no utterance yet)")
+    baked: bpy.props.BoolProperty(name="Baked", default=False,
+                                  description="A key on every frame instead of a few editable Bezier keys per mouth "
+                                              "shape: follows the easing exactly, not meant for editing by hand")
     timing_file: bpy.props.StringProperty(name="File", subtype="FILE_PATH",
                                           description="VOICEVOX query JSON, .lab file, or script")
     audio_file: bpy.props.StringProperty(name="Audio", subtype="FILE_PATH",

@@ -1,0 +1,108 @@
+"""hyojo.blender.speech_keys in real Blender: speech as editable Bezier keys that Blender evaluates
+within the step limit and close to the sigmoid, on the paper's ten words and a five-line script;
+re-animating keeps the strip's name; removing Hyojo's keys takes their speech strips along."""
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
+from hyojo.core.model.word_observers import PAPER_WORDS  # noqa: E402
+from hyojo.core.speech.mouth_plan import MAX_STEP  # noqa: E402
+
+SCRIPT = ["おはようございます。", "今日はいい天気ですね。", "ワインを三本買いました。", "ちょっと待ってください。",
+          "明日の会議は何時からですか。"]
+
+
+def evaluated(action, frames):
+    """(frames, 7) key values Blender evaluates from the action's F-curves at `frames`."""
+    fcurves = {fc.data_path.split('"')[1]: fc for fc in action.fcurves}
+    return np.array([[fcurves[e].evaluate(f) for e in LEARNT_EXPRESSIONS] for f in frames])
+
+
+def key_count(action):
+    return sum(len(fc.keyframe_points) for fc in action.fcurves)
+
+
+def measure(face, results):
+    """(largest step, largest difference from the per-frame keys, editable keys, per-frame keys)."""
+    import hyojo.api as api
+    step = deviation = 0.0
+    sparse = dense = 0
+    for r in results:
+        action = bpy.data.actions[r["action"]]
+        frames = np.arange(0, r["end_frame"] - r["start_frame"] + 1)
+        editable = evaluated(action, frames)
+        step = max(step, np.abs(np.diff(editable, axis=0)).max())
+        sparse += key_count(action)
+        per_frame = api.animate_text(face, r["label"], start_frame=r["start_frame"], spelling=r.get("spelled", False),
+                                     per_frame=True)
+        exact = evaluated(bpy.data.actions[per_frame["action"]], frames)
+        deviation = max(deviation, np.abs(editable - exact).max())
+        dense += key_count(bpy.data.actions[per_frame["action"]])
+    return step, deviation, sparse, dense
+
+
+def test_paper_words_and_a_script_as_editable_keys(keyed_face, tmp_path):
+    import hyojo.api as api
+    words = []
+    for k, word in enumerate(PAPER_WORDS):
+        r = api.animate_text(keyed_face, word, start_frame=100 + 40 * k, spelling=True)
+        r["spelled"] = True
+        words.append(r)
+    script = tmp_path / "five.txt"
+    script.write_text("\n".join(SCRIPT) + "\n", encoding="utf-8")
+    lines = api.animate_script(keyed_face, str(script), start_frame=1000)
+    assert all("error" not in r for r in lines) and len(lines) == 5
+    # keys at the targets: a vowel is exactly at 1 on its frame
+    action = bpy.data.actions[words[0]["action"]]
+    for frame, kind in words[0]["targets"]:
+        if kind == "vowel":
+            assert evaluated(action, [frame - 100]).max() == pytest.approx(1.0, abs=1e-6)
+    morae = sum(r["morae"] for r in words + lines)
+    # measured against the per-frame keys of the same lines (re-keyed in place, replacing them)
+    step, deviation, sparse, dense = measure(keyed_face, words + lines)
+    print("%d morae: editable keys: %d vs %d per-frame (%.1f%%), %.2f keys per mora; largest step %.3f; "
+          "largest difference from the sigmoid %.3f"
+          % (morae, sparse, dense, 100.0 * sparse / dense, sparse / morae, step, deviation))
+    assert step <= MAX_STEP + 1e-5
+    assert deviation <= 0.06
+    assert sparse < 0.5 * dense
+
+
+def test_reanimating_keeps_the_strip_name(keyed_face):
+    import hyojo.api as api
+    first = api.animate_text(keyed_face, "こんにちは", start_frame=5000)
+    again = api.animate_text(keyed_face, "こんにちは", start_frame=5000)
+    assert again["action"] == first["action"] == "Hyojo: こんにちは"
+    strips = [s for t in keyed_face.data.shape_keys.animation_data.nla_tracks for s in t.strips
+              if s.frame_start == 5000]
+    assert [s.name for s in strips] == ["Hyojo: こんにちは"]
+
+
+def test_the_next_utterance_starts_after_the_last(keyed_face):
+    import hyojo.api as api
+    from hyojo.blender import speech_keys
+    key = keyed_face.data.shape_keys
+    last = speech_keys.utterance_range(key)[1]
+    assert speech_keys.next_start_frame(key, 12, 1) == last + 13
+    r = api.animate_text(keyed_face, "さようなら", start_frame=speech_keys.next_start_frame(key, 12, 1))
+    assert r["start_frame"] == last + 13
+    assert speech_keys.next_start_frame(None, 12, 7) == 7
+
+
+def test_removing_hyojo_keys_removes_their_speech(keyed_face):
+    import hyojo.api as api
+    from hyojo.blender import speech_keys
+    api.animate_text(keyed_face, "あいうえお", start_frame=6000)
+    key = keyed_face.data.shape_keys
+    mine = bpy.data.actions.new("artist blink")
+    mine.fcurves.new('key_blocks["Basis"].value').keyframe_points.insert(1, 0.2)
+    artist = key.animation_data.nla_tracks.new()
+    artist.name = "artist"
+    artist.strips.new("blink", 1, mine)
+    assert speech_keys.utterance_strips(key)
+    removed = speech_keys.remove_speech(key)
+    assert removed > 0 and not speech_keys.utterance_strips(key)
+    assert not [a for a in bpy.data.actions if speech_keys.UTTERANCE_TAG in a]
+    assert [t.name for t in key.animation_data.nla_tracks] == ["artist"] and artist.strips[0].action == mine
