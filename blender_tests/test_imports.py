@@ -16,7 +16,7 @@ LAYERS = [("hyojo.core", 0), ("hyojo.native", 0), ("hyojo._native", 0), ("hyojo.
           ("hyojo.blender", 1), ("hyojo.locale", 1), ("hyojo.api", 2), ("hyojo.editor", 3), ("hyojo.jobs", 5),
           ("hyojo.cli", 5), ("hyojo", 4)]
 # Scripts that run when imported (Blender runs them with --python); the import scan still reads them.
-SCRIPTS = {"hyojo.jobs.animate_job"}
+SCRIPTS = {"hyojo.jobs.animate_job", "hyojo.jobs.render_job"}
 
 
 def layer(module):

@@ -26,6 +26,8 @@ def _classes():
     from .editor.model.property_group import HyojoSceneSettings
     from .editor.render.ops import (HYOJO_OT_export_gltf, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
                                     HYOJO_OT_setup_render)
+    from .editor.render.ops import HYOJO_OT_cancel_render
+    from .editor.render.property_group import HyojoRenderJob
     from .editor.render.panel import HYOJO_PT_render
     from .editor.render.property_group import HyojoRenderSettings
     from .editor.speech.ops import HYOJO_OT_animate_speech
@@ -39,23 +41,23 @@ def _classes():
             HYOJO_PT_database, HYOJO_PT_model, HYOJO_PT_expressions,
             HyojoSpeechSettings, HYOJO_OT_animate_speech, HYOJO_PT_animate,
             HyojoRenderSettings, HYOJO_OT_setup_render, HYOJO_OT_render_clip, HYOJO_OT_render_contact_sheet,
-            HYOJO_OT_export_gltf, HYOJO_PT_render]
+            HYOJO_OT_export_gltf, HyojoRenderJob, HYOJO_OT_cancel_render, HYOJO_PT_render]
 
 
 # (type, attribute) of every setting the add-on adds to Blender's types; _setting_properties()
 # gives their properties in this order.
 SETTINGS = (("Scene", "hyojo"), ("Object", "hyojo"), ("Scene", "hyojo_speech"), ("Scene", "hyojo_render"),
-            ("WindowManager", "hyojo_last_error"))
+            ("WindowManager", "hyojo_last_error"), ("WindowManager", "hyojo_render_job"))
 
 
 def _setting_properties():
     from .editor.expressions.property_group import HyojoObjectSettings
     from .editor.model.property_group import HyojoSceneSettings
-    from .editor.render.property_group import HyojoRenderSettings
+    from .editor.render.property_group import HyojoRenderJob, HyojoRenderSettings
     from .editor.speech.property_group import HyojoSpeechSettings
     return [bpy.props.PointerProperty(type=HyojoSceneSettings), bpy.props.PointerProperty(type=HyojoObjectSettings),
             bpy.props.PointerProperty(type=HyojoSpeechSettings), bpy.props.PointerProperty(type=HyojoRenderSettings),
-            bpy.props.StringProperty()]
+            bpy.props.StringProperty(), bpy.props.PointerProperty(type=HyojoRenderJob)]
 
 
 def register():

@@ -2,6 +2,13 @@
 with eyes and teeth for a face in the face pack's topology, and captions when asked), the speech
 on its keys as a clip, and its mouth targets as a contact sheet. The render modules need bpy and
 are imported on first use, so importing hyojo.api stays cheap."""
+import contextlib
+import json
+import os
+import shutil
+import sys
+import tempfile
+
 from ..blender.landmarks import landmarks_from_empties
 from ..blender.paths import bpy_path
 from ..core.errors import HyojoError
@@ -73,3 +80,89 @@ def render_contact_sheet(scene, obj, path, progress=None, **setup):
         raise HyojoError("No Hyojo speech on %s; use Animate first" % obj.name)
     setup_render(scene, obj, **setup)
     return render.contact_sheet(scene, frames, bpy_path(path), progress=progress)
+
+
+def clip_frames(scene, obj, which="SCENE", chosen=None):
+    """(first, last) frame of a clip: the scene's range (SCENE), obj's speech (SPEECH; the scene's
+    range when it has none) or `chosen` (CHOSEN, a (first, last) pair)."""
+    from ..blender import speech_keys
+    if which == "SPEECH":
+        return speech_keys.utterance_range(obj.data.shape_keys) or (scene.frame_start, scene.frame_end)
+    if which == "CHOSEN":
+        first, last = (int(f) for f in chosen)
+        if last < first:
+            raise HyojoError("the clip's last frame %d is before its first %d" % (last, first))
+        return first, last
+    if which != "SCENE":
+        raise HyojoError("unknown clip range %r (use SCENE, SPEECH or CHOSEN)" % which)
+    return scene.frame_start, scene.frame_end
+
+
+class ClipRender:
+    """A clip rendering in its own Blender (jobs/render_job.py) from a saved copy of the scene, so the
+    artist's scene is never touched: poll() while it runs, finish() puts the movie in place, cancel()
+    stops it and leaves no file. `done`, `total` and `text` say how far it is."""
+
+    def __init__(self, scene, obj, path, frames, setup):
+        from ..core.atomic import replacing
+        from ..core.background_job import BackgroundJob
+        import bpy
+        self.path = os.path.abspath(bpy_path(path))
+        os.makedirs(os.path.dirname(self.path), exist_ok=True)
+        self.folder = tempfile.mkdtemp(prefix="hyojo-render-")
+        self._output = contextlib.ExitStack()
+        try:
+            output = self._output.enter_context(replacing(self.path))   # renamed onto path by finish()
+            copy = os.path.join(self.folder, "scene.blend")
+            bpy.ops.wm.save_as_mainfile(filepath=copy, copy=True, relative_remap=True)
+            job = os.path.join(self.folder, "job.json")
+            with open(job, "w", encoding="utf-8") as f:
+                json.dump({"object": obj.name, "output": output, "frames": [int(x) for x in frames],
+                           "setup": setup, "scene": scene.name}, f)
+            script = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "jobs",
+                                  "render_job.py")
+            self.job = BackgroundJob([bpy.app.binary_path or sys.executable, "-b", "--factory-startup", copy,
+                                      "--python", script, "--", job], what="clip render")
+        except BaseException as error:
+            self._clean(error)
+            raise
+
+    def poll(self):
+        return self.job.poll()
+
+    def finish(self):
+        """After the job ended: the movie moved onto `path` (returned), or HyojoError with its reason."""
+        try:
+            self.job.check()
+        except HyojoError as error:
+            self._clean(error)
+            raise
+        self._output.close()
+        shutil.rmtree(self.folder, ignore_errors=True)
+        return self.path
+
+    def cancel(self):
+        self.job.cancel()
+        self._clean(HyojoError("cancelled"))
+
+    def wait(self, progress=None):
+        """Blocks until done (progress(fraction, text) meanwhile) and returns the movie's path."""
+        try:
+            self.job.wait(progress)
+        except HyojoError:
+            pass   # finish() cleans up and raises it
+        return self.finish()
+
+    def _clean(self, error):
+        self._output.__exit__(type(error), error, None)   # removes the half-written movie
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def start_render_clip(scene, obj, path, frames=None, setup=None):
+    """Starts rendering frames (first, last) (default: the scene's range) of `scene` to the MP4
+    `path` in a separate Blender; `setup` (setup_render's keywords) is used there only when the
+    scene has no camera yet. Returns the ClipRender to watch."""
+    import bpy
+    if scene != bpy.context.scene:   # the copy opens on the window's scene
+        raise HyojoError("render the scene that is open (%s), not %s" % (bpy.context.scene.name, scene.name))
+    return ClipRender(scene, obj, path, frames or (scene.frame_start, scene.frame_end), setup)

@@ -1,6 +1,7 @@
 """Render preset for clips: a camera framed on the face from its landmarks (front or three-quarter),
 a three-point light rig, the skin material, EEVEE (or Cycles without the denoiser), MP4 (H.264,
 AAC when the scene has sound) and a PNG contact sheet of key frames, both reporting progress."""
+import contextlib
 import math
 import os
 import shutil
@@ -55,6 +56,26 @@ def _look_at(obj, target, up):
 
 
 
+RIG_COLLECTION = "Hyojo rig"
+
+
+def rig_collection(scene):
+    """The collection holding Hyojo's camera and lights in `scene`: made once, then reused."""
+    rig = bpy.data.collections.get(RIG_COLLECTION) or bpy.data.collections.new(RIG_COLLECTION)
+    if rig.name not in scene.collection.children:
+        scene.collection.children.link(rig)
+    return rig
+
+
+def _link_once(obj, rig):
+    """`obj` in the rig collection only (an older setup linked it to the scene's own collection)."""
+    if obj.name not in rig.objects:
+        rig.objects.link(obj)
+    for collection in list(obj.users_collection):
+        if collection != rig:
+            collection.objects.unlink(obj)
+
+
 def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", resolution=(960, 720), fps=24,
           samples=16):
     """Camera, lights, material and render settings for `obj`; returns the camera object."""
@@ -68,9 +89,9 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
         raise ValueError("unknown view %r (use front or three_quarter)" % view)
     cam_data = bpy.data.cameras.get("Hyojo camera") or bpy.data.cameras.new("Hyojo camera")
     cam_data.lens = 85
+    rig = rig_collection(scene)
     cam = bpy.data.objects.get("Hyojo camera") or bpy.data.objects.new("Hyojo camera", cam_data)
-    if cam.name not in scene.collection.objects:
-        scene.collection.objects.link(cam)
+    _link_once(cam, rig)
     sensor_fit = cam_data.sensor_width
     distance = height * cam_data.lens / sensor_fit * max(1.0, resolution[0] / resolution[1]) * FRAME_MARGIN
     cam.location = centre + forward * distance
@@ -78,14 +99,13 @@ def setup(scene, obj, binding, landmarks=None, view="front", engine="EEVEE", res
     scene.camera = cam
     side = forward.cross(up).normalized()
     # (name, side, yaw, pitch, watts at 1 unit of distance): key, softer fill, rim from behind.
-    rig = [("key", 1.0, 45, 35, 10.0), ("fill", -1.0, 40, 10, 3.5), ("rim", 0.3, 160, 50, 8.0)]
-    for name, sign, yaw, pitch, power in rig:
+    lights = [("key", 1.0, 45, 35, 10.0), ("fill", -1.0, 40, 10, 3.5), ("rim", 0.3, 160, 50, 8.0)]
+    for name, sign, yaw, pitch, power in lights:
         data = bpy.data.lights.get("Hyojo " + name) or bpy.data.lights.new("Hyojo " + name, "AREA")
         data.energy = power * distance ** 2  # same light on the face whatever the scene's scale
         data.size = height * LIGHT_SIZE
         light = bpy.data.objects.get("Hyojo " + name) or bpy.data.objects.new("Hyojo " + name, data)
-        if light.name not in scene.collection.objects:
-            scene.collection.objects.link(light)
+        _link_once(light, rig)
         direction = (Matrix.Rotation(math.radians(sign * yaw), 3, up) @ forward)
         direction = (Matrix.Rotation(math.radians(pitch), 3, side) @ direction).normalized()
         light.location = centre + direction * distance
@@ -139,9 +159,10 @@ class _FrameCounter:
             bpy.app.handlers.render_post.remove(self)
 
 
-def render_movie(scene, path, frame_start, frame_end, progress=None):
-    """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first;
-    progress(0, frames) first, then progress(frames done, frames) after each frame."""
+def render_movie(scene, path, frame_start, frame_end, progress=None, atomic=True):
+    """MP4 (H.264; AAC audio when the scene has sound strips), written to a temporary name first
+    (atomic=False: straight to `path`, a temporary name its caller chose); progress(0, frames)
+    first, then progress(frames done, frames) after each frame."""
     path = os.path.abspath(path)
     scene.frame_start, scene.frame_end = int(frame_start), int(frame_end)
     settings = scene.render.image_settings
@@ -151,7 +172,8 @@ def render_movie(scene, path, frame_start, frame_end, progress=None):
     scene.render.ffmpeg.constant_rate_factor = "MEDIUM"
     scene.render.ffmpeg.audio_codec = "AAC" if has_sound(scene) else "NONE"
     scene.render.use_file_extension = False
-    with replacing(path) as tmp, _FrameCounter(progress, int(frame_end) - int(frame_start) + 1):
+    with (replacing(path) if atomic else contextlib.nullcontext(path)) as tmp, \
+            _FrameCounter(progress, int(frame_end) - int(frame_start) + 1):
         scene.render.filepath = tmp
         bpy.ops.render.render(animation=True)
     return path

@@ -1,5 +1,7 @@
 """Render operators: set up the preset on the active face, render the clip, render a contact sheet,
 export the face and its speech as glTF."""
+import bpy
+
 from ... import api
 from ...core.progress import RenderProgress
 from ..common import FaceOperator, Progress, report_failure
@@ -47,21 +49,98 @@ class HYOJO_OT_setup_render(FaceOperator):
         return {"FINISHED"}
 
 
+# How often the modal Render Clip looks at its background Blender.
+POLL_SECONDS = 0.25
+
+
+def _start_clip(context):
+    """The background render of the Render section's clip (hyojo.api.ClipRender)."""
+    s = context.scene.hyojo_render
+    frames = api.clip_frames(context.scene, context.active_object, s.clip_range, (s.clip_first, s.clip_last))
+    return api.start_render_clip(context.scene, context.active_object, s.movie_path, frames,
+                                 setup=_render_settings(context))
+
+
 class HYOJO_OT_render_clip(FaceOperator):
-    """Render the speech on the timeline to an MP4 (with the voice when there is a sound strip)"""
+    """Render the clip to an MP4 in a separate Blender (your scene is not changed): progress below, Esc or Cancel stops it"""
     bl_idname = "hyojo.render_clip"
     bl_label = "Render Clip"
 
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and not context.window_manager.hyojo_render_job.running
+
     def execute(self, context):
+        """Without a window (a script, blender -b): renders and waits, with the progress bar."""
         progress = Progress(context, "Hyojo: clip")
         try:
-            path = api.render_clip(context.scene, context.active_object, context.scene.hyojo_render.movie_path,
-                                   progress=_frames_progress(progress, "frame"), **_render_settings(context))
+            path = _start_clip(context).wait(progress)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         finally:
             progress.end()
         self.report({"INFO"}, "Wrote %s" % path)
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        if context.window is None:
+            return self.execute(context)
+        try:
+            self._clip = _start_clip(context)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        state = context.window_manager.hyojo_render_job
+        state.running, state.cancel, state.progress, state.status = True, False, 0.0, "starting Blender"
+        self._timer = context.window_manager.event_timer_add(POLL_SECONDS, window=context.window)
+        context.window_manager.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        state = context.window_manager.hyojo_render_job
+        if event.type == "ESC" or state.cancel:
+            self._clip.cancel()
+            self._end(context)
+            self.report({"WARNING"}, "Render Clip cancelled; no movie written")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        job = self._clip.job
+        state.progress, state.status = job.fraction, job.text
+        _redraw(context)
+        if self._clip.poll() is None:
+            return {"PASS_THROUGH"}
+        self._end(context)
+        try:
+            path = self._clip.finish()
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        self.report({"INFO"}, "Wrote %s" % path)
+        return {"FINISHED"}
+
+    def _end(self, context):
+        context.window_manager.event_timer_remove(self._timer)
+        state = context.window_manager.hyojo_render_job
+        state.running, state.cancel, state.status = False, False, ""
+        _redraw(context)
+
+
+def _redraw(context):
+    for area in context.screen.areas if context.screen else []:
+        if area.type == "VIEW_3D":
+            area.tag_redraw()
+
+
+class HYOJO_OT_cancel_render(bpy.types.Operator):
+    """Stop the clip that is rendering (no movie is written)"""
+    bl_idname = "hyojo.cancel_render"
+    bl_label = "Cancel"
+
+    @classmethod
+    def poll(cls, context):
+        return context.window_manager.hyojo_render_job.running
+
+    def execute(self, context):
+        context.window_manager.hyojo_render_job.cancel = True
         return {"FINISHED"}
 
 

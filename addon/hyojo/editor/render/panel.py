@@ -34,7 +34,17 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         if obj is not None and obj.type == "MESH" and not _in_pack_topology(obj):
             layout.label(text="No eyes or teeth: not the face pack's topology", icon="INFO")
         layout.prop(s, "movie_path")
-        layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
+        layout.prop(s, "clip_range")
+        if s.clip_range == "CHOSEN":
+            row = layout.row(align=True)
+            row.prop(s, "clip_first")
+            row.prop(s, "clip_last")
+        job = context.window_manager.hyojo_render_job
+        if job.running:
+            layout.prop(job, "progress", text=job.status or "Rendering", slider=True)
+            layout.operator("hyojo.cancel_render", icon="CANCEL")
+        else:
+            layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
         layout.prop(s, "sheet_path")
         layout.operator("hyojo.render_contact_sheet", icon="IMAGE_DATA")
         layout.prop(s, "gltf_path")

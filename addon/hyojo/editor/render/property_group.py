@@ -14,6 +14,22 @@ class HyojoRenderSettings(bpy.types.PropertyGroup):
     samples: bpy.props.IntProperty(name="Samples", default=16, min=1, max=4096)
     captions: bpy.props.BoolProperty(name="Captions", default=False,
                                      description="Show the current word and mora at the bottom of the frame")
-    movie_path: bpy.props.StringProperty(name="Movie", subtype="FILE_PATH", default="//hyojo_clip.mp4")
+    movie_path: bpy.props.StringProperty(name="Movie", subtype="FILE_PATH", default="//hyojo_clip.mp4",
+                                         description="Where Render Clip writes the MP4 (// is the .blend's folder)")
+    clip_range: bpy.props.EnumProperty(name="Frames", default="SCENE", items=[
+        ("SCENE", "Scene Range", "The scene's frame range (Output Properties)"),
+        ("SPEECH", "Speech", "From the face's first Hyojo utterance to the end of its last"),
+        ("CHOSEN", "Chosen", "The frames set here")], description="Which frames Render Clip renders")
+    clip_first: bpy.props.IntProperty(name="First", default=1, min=0, description="The clip's first frame")
+    clip_last: bpy.props.IntProperty(name="Last", default=250, min=0, description="The clip's last frame")
     sheet_path: bpy.props.StringProperty(name="Contact Sheet", subtype="FILE_PATH", default="//hyojo_sheet.png")
     gltf_path: bpy.props.StringProperty(name="glTF", subtype="FILE_PATH", default="//hyojo_face.glb")
+
+
+class HyojoRenderJob(bpy.types.PropertyGroup):
+    """The clip rendering in the background now (on the window manager: not saved in the .blend)."""
+    running: bpy.props.BoolProperty(name="Running", default=False, description="A clip is rendering")
+    progress: bpy.props.FloatProperty(name="Progress", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
+                                      description="Share of the clip's frames rendered")
+    status: bpy.props.StringProperty(name="Status", default="", description="Frames done, time a frame, time left")
+    cancel: bpy.props.BoolProperty(name="Cancel", default=False, description="Set to stop the render")
