@@ -92,7 +92,7 @@ def test_zip_works_in_a_blender_that_cannot_see_the_system_libraries(tmp_path):
     assert "error" not in result, result["error"]
     assert result["system_copies_loadable"] == [], "the system libraries were not hidden"
     assert result["native_file"].startswith(str(tmp_path / "scripts")), "the zip's module must be the one loaded"
-    assert result["keys"] == ["aa", "ih", "ou", "ee", "oh", "relaxed", "happy"]
+    assert result["keys"] == ["aa", "ih", "ou", "ee", "oh", "relaxed", "happy", "blink"]
     assert result["keyed_frames"] > 5
     addon_dir = os.path.dirname(result["native_file"])
     for name in HIDDEN:

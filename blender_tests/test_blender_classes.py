@@ -49,7 +49,7 @@ def test_zip_in_a_real_window(tmp_path, mesh_db_dir):
     assert "HYOJO_PT_model" in result["panels"] and "HYOJO_OT_build_model" in result["panels"]
     assert result["package_file"].startswith(str(tmp_path)), "the zip's copy must be the one enabled"
     assert result["subjects"] == 12 and result["components"] >= 1 and result["accuracy"] > 0.8
-    assert result["keys"] == ["Basis", "a", "i", "u", "e", "o", "smile_closed", "smile_open"]
+    assert result["keys"] == ["Basis", "a", "i", "u", "e", "o", "smile_closed", "smile_open", "hyojo_blink"]
     assert result["keys_after_undo"] is None
     assert result["classes_left"] == [] and result["handlers_left"] == [] and not result["scene_settings_left"]
     assert os.path.getsize(os.path.join(shots, "addon_panels.png")) > 10000

@@ -502,6 +502,8 @@ def make_parser():
     an.add_argument("--view", choices=("front", "three_quarter"), default="front")
     an.add_argument("--samples", type=number(int, minimum=1, maximum=4096), default=16, help="render samples (EEVEE/Cycles)")
     an.add_argument("--captions", action="store_true", help="show the current word and mora in the renders")
+    an.add_argument("--no-blinks", action="store_true", help="no blinks during speech (default: natural blinks, "
+                                                             "about 26 a minute, from the face pack's eyeBlink shapes)")
     an.add_argument("--each-line", action="store_true",
                     help="with --script: one clip per line, written as OUT_DIR/NNN.blend|mp4|png")
     an.add_argument("--out-dir", help="folder for --each-line clips")

@@ -13,7 +13,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 from hyojo.core.expressions import LEARNT_EXPRESSIONS  # noqa: E402
-from hyojo.core.naming import key_names  # noqa: E402
+from hyojo.core.naming import blink_key_name, key_names  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 VALIDATOR = os.path.join(REPO, "bin", "validate-gltf")
@@ -98,7 +98,7 @@ def test_exported_clip_validates_and_replays_the_speech(sample, naming, tmp_path
     assert report["issues"]["numErrors"] == 0, report["issues"]["messages"]
 
     doc, accessor = read_glb(result["path"])
-    preset = [key_names(naming)[e] for e in LEARNT_EXPRESSIONS]
+    preset = [key_names(naming)[e] for e in LEARNT_EXPRESSIONS] + [blink_key_name(naming)]
     assert doc["meshes"][0]["extras"]["targetNames"] == preset == result["targets"]
     channel = next(c for a in doc["animations"] for c in a["channels"] if c["target"]["path"] == "weights")
     sampler = next(a for a in doc["animations"] if channel in a["channels"])["samplers"][channel["sampler"]]
@@ -140,7 +140,8 @@ def test_cli_exports_a_saved_clip(sample, tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)
-    assert summary["targets"] == [key_names("vrm")[e] for e in LEARNT_EXPRESSIONS] and summary["path"] == out
+    assert summary["targets"] == [key_names("vrm")[e] for e in LEARNT_EXPRESSIONS] + ["blink"]
+    assert summary["path"] == out
     assert validate(out)["issues"]["numErrors"] == 0
     assert obj.name == "face"
     r = subprocess.run([os.path.join(REPO, "bin", "hyojo"), "export", "--blend", blend, "--out", out,
@@ -159,7 +160,7 @@ def test_animate_export_writes_the_clip_as_gltf(sample, tmp_path):
     assert r.returncode == 0, r.stderr
     assert validate(out)["issues"]["numErrors"] == 0
     doc, _accessor = read_glb(out)
-    assert doc["meshes"][0]["extras"]["targetNames"] == [key_names("mmd")[e] for e in LEARNT_EXPRESSIONS]
+    assert doc["meshes"][0]["extras"]["targetNames"] == [key_names("mmd")[e] for e in LEARNT_EXPRESSIONS] + ["まばたき"]
     assert any(c["target"]["path"] == "weights" for a in doc["animations"] for c in a["channels"])
 
 

@@ -22,7 +22,7 @@ def test_keys_match_the_command_line_for_the_template_topology(scene, mesh_db, m
     import hyojo.api as api
     obj = face_object(mesh_db)
     names = api.add_expression_shape_keys(obj, api.load_model(model_path))
-    assert names == list(PRESETS["hyojo"].values())
+    assert names == list(PRESETS["hyojo"].values()) + ["hyojo_blink"]   # the face pack's blink too
     for expression in ("a", "smile_open"):
         out = tmp_path / ("%s.obj" % expression)
         subprocess.run([os.path.join(REPO, "bin", "hyojo"), "generate", "--model", model_path, "--face",

@@ -96,7 +96,7 @@ def test_one_parts_object_child_of_the_face_reused_on_a_rerun(keyed_face, parts,
 def test_every_expression_key_has_a_driven_parts_key_without_python(keyed_face, parts):
     from hyojo.blender.shape_keys import hyojo_key_names
     names = hyojo_key_names(keyed_face)
-    assert len(names) == 7 and hyojo_key_names(parts) == names
+    assert len(names) == 8 and hyojo_key_names(parts) == names   # seven expressions and the blink
     drivers = {d.data_path: d.driver for d in parts.data.shape_keys.animation_data.drivers}
     for name in names:
         driver = drivers['key_blocks["%s"].value' % name]

@@ -16,7 +16,7 @@ def test_second_apply_replaces_only_hyojo_keys(scene, mesh_db):
     assert bpy.ops.hyojo.add_expression_keys() == {"FINISHED"}
     assert bpy.ops.hyojo.add_expression_keys() == {"FINISHED"}
     names = [k.name for k in obj.data.shape_keys.key_blocks]
-    assert names.count("a") == 1 and len(names) == 2 + 7 and "my_blink" in names
+    assert names.count("a") == 1 and len(names) == 2 + 7 + 1 and "my_blink" in names   # and Hyojo's blink
     assert tuple(obj.data.shape_keys.key_blocks["my_blink"].data[0].co) == (1.0, 2.0, 3.0)
     assert bpy.ops.hyojo.remove_expression_keys() == {"FINISHED"}
     assert [k.name for k in obj.data.shape_keys.key_blocks] == ["Basis", "my_blink"]

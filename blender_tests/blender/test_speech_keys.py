@@ -106,3 +106,23 @@ def test_removing_hyojo_keys_removes_their_speech(keyed_face):
     assert removed > 0 and not speech_keys.utterance_strips(key)
     assert not [a for a in bpy.data.actions if speech_keys.UTTERANCE_TAG in a]
     assert [t.name for t in key.animation_data.nla_tracks] == ["artist"] and artist.strips[0].action == mine
+
+
+def test_speech_blinks_with_the_face_packs_lids_unless_asked_not_to(keyed_face):
+    import hyojo.api as api
+    from hyojo.blender import shape_keys
+    assert "hyojo_blink" in shape_keys.hyojo_key_names(keyed_face)
+    lids = shape_keys.key_positions(keyed_face, "hyojo_blink") - shape_keys.basis_positions(keyed_face)
+    moved = np.linalg.norm(lids, axis=1)
+    size = np.ptp(shape_keys.basis_positions(keyed_face), axis=0).max()
+    # the lids close by about an eye's opening (a few mm on a ~20 cm head); most of the face stays still
+    assert 0.01 * size < moved.max() < 0.1 * size and (moved > 0.1 * moved.max()).mean() < 0.1
+    long_line = api.animate_text(keyed_face, "きょうはとてもいいてんきですね、さんぽにいきましょう", start_frame=8000)
+    fcurves = {fc.data_path.split('"')[1]: fc for fc in bpy.data.actions[long_line["action"]].fcurves}
+    frames = np.arange(0, long_line["end_frame"] - 8000 + 1)
+    blink = np.array([fcurves["hyojo_blink"].evaluate(f) for f in frames])
+    assert blink.max() == pytest.approx(1.0) and blink[0] == 0 and blink[-1] == 0
+    assert np.abs(np.diff(blink)).max() <= MAX_STEP + 1e-5
+    still = api.animate_text(keyed_face, "きょうはとてもいいてんきですね、さんぽにいきましょう", start_frame=8000,
+                             blinks=False)
+    assert "hyojo_blink" not in {fc.data_path.split('"')[1] for fc in bpy.data.actions[still["action"]].fcurves}

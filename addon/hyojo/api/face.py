@@ -6,7 +6,7 @@ from ..blender import mesh_arrays, shape_keys
 from ..blender.landmarks import landmarks_from_empties
 from ..core.errors import HyojoError
 from ..core.fit import face_fit
-from ..core.naming import key_names
+from ..core.naming import blink_key_name, key_names
 
 # The fit is saved on the mesh under this custom property (old .blend files carry this name), so
 # keys and sliders work after reopening; _fits caches what was read back, keyed by mesh.
@@ -77,10 +77,20 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     fit = fit_face(obj, model, landmarks, progress=progress)
     strengths = strengths or {}
     displacements = {names[e]: fit.displacement(model, e, strengths.get(e, strength)) for e in model.expressions}
+    blink = _blink(model)
+    if blink is not None:   # the speech keys blink with it (core.speech.blinks)
+        displacements[blink_key_name(naming)] = fit.carry(blink)
     try:
         return shape_keys.write_keys(obj, displacements)
     except ValueError as error:
         raise HyojoError(str(error)) from None
+
+
+def _blink(model):
+    """The face pack's blink on the model's template (None when the template is not the pack's)."""
+    from ..core.blink_shape import blink_displacement
+    from ..core.face_pack import load_face_pack
+    return blink_displacement(load_face_pack(), model.template_vertices)
 
 
 def update_expression_key(obj, model, expression, strength, naming="hyojo"):

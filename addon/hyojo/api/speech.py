@@ -49,6 +49,23 @@ def _editable_keys(track, easing, a, per_frame, smile=0.0):
     return channel_keys(track, easing or "sigmoid", a)
 
 
+def _with_blinks(obj, names, track, keys, start_frame, blinks, naming):
+    """(key names, per-frame weights, editable keys) with the blink channel added when `blinks` and
+    obj has Hyojo's blink key; each utterance blinks its own way (seeded by its start frame)."""
+    from ..core.naming import blink_key_name
+    from ..core.speech import blinks as lids
+    from ..core.speech.mouth_plan import CHANNELS
+    preset = naming or next((p for p, n in PRESETS.items() if [n[c] for c in CHANNELS] == names), "hyojo")
+    name = blink_key_name(preset)
+    if not blinks or name not in shape_keys.hyojo_key_names(obj):
+        return names, track.weights, keys
+    fps, seed = _scene_fps(), int(start_frame)
+    weights = np.column_stack([track.weights, lids.blink_weights(track.frames - track.frames[0], fps, seed)])
+    if keys is not None:
+        keys = keys + [lids.blink_keys(len(track.frames), fps, seed)]
+    return names + [name], weights, keys
+
+
 def next_start_frame(obj):
     """The frame half a second (a script's gap) after the last Hyojo utterance on obj, or None when
     it has none: where the next utterance goes by default."""
@@ -61,7 +78,8 @@ def next_start_frame(obj):
 
 
 def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmoid", a=None, smile=0.0,
-                     naming=None, sound=None, bake=False, model=None, strengths=None, per_frame=False):
+                     naming=None, sound=None, bake=False, model=None, strengths=None, per_frame=False,
+                     blinks=True):
     """Keys a Timeline (hyojo.core.speech.timing) on obj's expression keys from `start_frame`: a
     Bezier key per mouth target on each channel that moves (an animator can edit them), or with
     per_frame=True a key on every frame. With bake=True, writes one exact shape per frame of
@@ -77,8 +95,9 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
         strip = speech_keys.key_baked(obj, track.frames, bake_shapes(obj, model, track, strengths), start_frame,
                                       label)
     else:
-        strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, label,
-                                          _editable_keys(track, easing, a, per_frame, smile))
+        names, weights, keys = _with_blinks(obj, names, track, _editable_keys(track, easing, a, per_frame, smile),
+                                            start_frame, blinks, naming)
+        strip = speech_keys.key_utterance(obj, track.frames, weights, names, start_frame, label, keys)
     if sound:
         speech_keys.add_sound(bpy.context.scene, sound, start_frame)
     mora_frames = _mora_frames(timeline, track, start_frame)
@@ -118,21 +137,22 @@ def bake_shapes(obj, model, track, strengths=None):
 
 
 def animate_expression(obj, expression, hold_seconds=1.0, start_frame=1, easing=None, a=None, naming=None,
-                       per_frame=False):
+                       per_frame=False, blinks=True):
     """Show one expression (e.g. smile_open) for `hold_seconds`, eased in and out, as its own strip."""
     from ..blender import speech_keys
     from ..core.speech.mouth_plan import expression_track
     names = _speech_names(obj, naming)
     track = expression_track(expression, hold_seconds, _scene_fps(), ramp_seconds=EXPRESSION_RAMP_SECONDS,
                              easing=easing or "sigmoid", a=a)
-    strip = speech_keys.key_utterance(obj, track.frames, track.weights, names, start_frame, expression,
-                                      _editable_keys(track, easing, a, per_frame))
+    names, weights, keys = _with_blinks(obj, names, track, _editable_keys(track, easing, a, per_frame), start_frame,
+                                        blinks, naming)
+    strip = speech_keys.key_utterance(obj, track.frames, weights, names, start_frame, expression, keys)
     return _result(expression, start_frame, track, 0, strip.action,
                    [(int(start_frame + track.targets[1].frame), expression)])
 
 
 def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile=0.0, naming=None, sound=None,
-                 bake=False, model=None, strengths=None, spelling=False, per_frame=False):
+                 bake=False, model=None, strengths=None, spelling=False, per_frame=False, blinks=True):
     """Say `text` (kana, romaji or kanji) on obj's expression keys, starting at `start_frame`.
     Kanji are read as said unless `spelling`; the result's "warnings" name words read by a fallback."""
     from ..core.speech.morae import text_to_morae
@@ -142,13 +162,13 @@ def animate_text(obj, text, start_frame=1, rate=None, easing=None, a=None, smile
     timeline = plan_timing(text_to_morae(text, spelling=spelling, warnings=warnings),
                            rate=rate or MORAE_PER_SECOND_DEFAULT, fps=_scene_fps(), start=LEAD_SECONDS)
     result = animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, sound, bake, model,
-                              strengths, per_frame)
+                              strengths, per_frame, blinks)
     result["warnings"] = [str(w) for w in warnings]
     return result
 
 
 def animate_espeak(obj, text, wav_path, start_frame=1, rate=None, pitch=None, voice=None, easing=None, a=None,
-                   smile=0.0, naming=None, spelling=False, per_frame=False):
+                   smile=0.0, naming=None, spelling=False, per_frame=False, blinks=True):
     """Say `text` with espeak-ng's Japanese voice: its WAV is written to `wav_path` (`//` is the
     .blend's folder) and added as a sound strip at `start_frame`, and the keys follow its timing.
     `rate` is in words a minute (default 175), `pitch` 0-100 (default 50), `voice` ja or a variant
@@ -160,13 +180,13 @@ def animate_espeak(obj, text, wav_path, start_frame=1, rate=None, pitch=None, vo
     path = _voice_path(wav_path)
     espeak.write_wav(path, speech.samples, speech.sample_rate)
     result = animate_timeline(obj, speech.timeline, start_frame, text, easing, a, smile, naming, path,
-                              per_frame=per_frame)
+                              per_frame=per_frame, blinks=blinks)
     result.update(warnings=[str(w) for w in warnings], wav=path)
     return result
 
 
 def animate_recording(obj, wav_path, text, start_frame=1, easing=None, a=None, smile=0.0, naming=None,
-                      spelling=False, min_confidence=None, per_frame=False):
+                      spelling=False, min_confidence=None, per_frame=False, blinks=True):
     """Lip sync to the artist's own recording of `text`: each mora is found in the WAV (aligned to
     espeak-ng saying the same text), keyed there, and the WAV added as a sound strip at
     `start_frame`. A recording that does not match the text is refused (HyojoError), nothing keyed.
@@ -178,7 +198,8 @@ def animate_recording(obj, wav_path, text, start_frame=1, easing=None, a=None, s
     path = bpy_path(wav_path)
     timeline, report = recording.align_wav(path, morae, _scene_fps(), recording.MIN_CONFIDENCE
                                            if min_confidence is None else min_confidence)
-    result = animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, path, per_frame=per_frame)
+    result = animate_timeline(obj, timeline, start_frame, text, easing, a, smile, naming, path, per_frame=per_frame,
+                              blinks=blinks)
     result.update(warnings=[str(w) for w in warnings], alignment=report)
     return result
 
@@ -191,25 +212,25 @@ def _voice_path(path):
 
 
 def animate_voicevox(obj, query_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None,
-                     per_frame=False):
+                     per_frame=False, blinks=True):
     """Speech timed by a VOICEVOX audio_query JSON (and its WAV as a sound strip)."""
     from ..core.speech.timing import read_voicevox_query, timing_from_voicevox
     timeline = timing_from_voicevox(read_voicevox_query(query_path), fps=_scene_fps(), name=query_path)
     return animate_timeline(obj, timeline, start_frame, os.path.basename(query_path), easing, a, smile, naming, wav,
-                            per_frame=per_frame)
+                            per_frame=per_frame, blinks=blinks)
 
 
 def animate_lab(obj, lab_path, wav=None, start_frame=1, easing=None, a=None, smile=0.0, naming=None, units="auto",
-                per_frame=False):
+                per_frame=False, blinks=True):
     """Speech timed by a .lab phoneme label file (Julius seconds or HTS 100 ns units)."""
     from ..core.speech.timing import read_lab
     timeline = read_lab(lab_path, fps=_scene_fps(), units=units)
     return animate_timeline(obj, timeline, start_frame, os.path.basename(lab_path), easing, a, smile, naming, wav,
-                            per_frame=per_frame)
+                            per_frame=per_frame, blinks=blinks)
 
 
 def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, spelling=False, voice_dir=None,
-                   voice=None, per_frame=False):
+                   voice=None, per_frame=False, blinks=True):
     """Every utterance of a script (plain text or .srt) on the timeline; returns one result per line.
     A line that fails is reported with its line number and the rest go on. All lines are read in
     one batch (one MeCab start); words read by a fallback are in each result's "warnings".
@@ -228,12 +249,13 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, s
         try:
             if u.expression:
                 result = animate_expression(obj, u.expression, u.hold, start_frame + int(round(start * fps)),
-                                            easing, a, naming, per_frame)
+                                            easing, a, naming, per_frame, blinks)
                 end = start + u.hold + 2 * EXPRESSION_RAMP_SECONDS
             else:
                 morae, warnings = read[id(u)]
                 result, end = _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming,
-                                                voice_dir and dict(voice or {}, folder=voice_dir), per_frame)
+                                                voice_dir and dict(voice or {}, folder=voice_dir), per_frame,
+                                                blinks)
                 result["warnings"] = [str(w) for w in warnings]
         except HyojoError as error:
             results.append({"line": u.line, "text": u.text, "error": str(error)})
@@ -244,7 +266,8 @@ def animate_script(obj, path, start_frame=1, easing=None, a=None, naming=None, s
     return results
 
 
-def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming, voice=None, per_frame=False):
+def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming, voice=None, per_frame=False,
+                      blinks=True):
     """One spoken script line (read into `morae`) from `start` seconds; returns (result, end in
     seconds). An SRT line is spoken faster when needed, so it fits into its subtitle's interval.
     With `voice` (espeak-ng options and the folder for its WAVs) espeak-ng says it."""
@@ -258,7 +281,7 @@ def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming,
         wav = _voice_path(os.path.join(voice["folder"], "line_%03d.wav" % u.line))
         espeak.write_wav(wav, speech.samples, speech.sample_rate)
         result = animate_timeline(obj, speech.timeline, start_frame + int(round(start * fps)), u.text, easing, a,
-                                  u.smile, naming, wav, per_frame=per_frame)
+                                  u.smile, naming, wav, per_frame=per_frame, blinks=blinks)
         result["wav"] = wav
         return result, start + speech.timeline.duration + TAIL_SECONDS
     rate = u.rate or MORAE_PER_SECOND_DEFAULT
@@ -267,5 +290,5 @@ def _script_utterance(obj, u, morae, start, start_frame, fps, easing, a, naming,
         rate = max(rate, len(morae) / room) if room > 0 else rate
     timeline = plan_timing(morae, rate=rate, fps=fps, start=LEAD_SECONDS)
     result = animate_timeline(obj, timeline, start_frame + int(round(start * fps)), u.text, easing, a, u.smile,
-                              naming, per_frame=per_frame)
+                              naming, per_frame=per_frame, blinks=blinks)
     return result, start + timeline.duration + TAIL_SECONDS

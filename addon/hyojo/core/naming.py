@@ -17,3 +17,12 @@ def key_names(preset):
         return PRESETS[preset]
     except KeyError:
         raise ValueError("unknown naming preset %r (use %s)" % (preset, ", ".join(PRESETS))) from None
+
+
+# The blink key under each preset: VRM's "blink" preset, MMD's まばたき morph.
+BLINK_NAMES = {"hyojo": "hyojo_blink", "vrm": "blink", "mmd": "まばたき"}
+
+
+def blink_key_name(preset):
+    key_names(preset)   # the same error for an unknown preset
+    return BLINK_NAMES[preset]

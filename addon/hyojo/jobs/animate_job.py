@@ -83,7 +83,7 @@ def run(job):
 
 def animate(obj, job, start):
     """Keys the job's speech source; returns (the results that worked, how many script lines failed)."""
-    options = dict(a=job.get("a"), naming=job.get("naming", "hyojo"))
+    options = dict(a=job.get("a"), naming=job.get("naming", "hyojo"), blinks=not job.get("no_blinks"))
     results = []
     voice = job.get("voice_settings") if job.get("voice") == "espeak" else None
     if job.get("text") and job.get("audio"):

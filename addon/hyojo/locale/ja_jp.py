@@ -52,6 +52,7 @@ JA_JP = {
     "Rate": "話速",
     "Ease In/Out": "緩急",
     "Baked": "毎フレーム",
+    "Blinks": "まばたき",
     "After the Last": "前の発話の後",
     "At Frame": "指定フレーム",
     "Starts at frame %d": "フレーム %d から",

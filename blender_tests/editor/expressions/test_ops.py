@@ -4,7 +4,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 from blender_scene import face_object  # noqa: E402
-from hyojo.core.naming import PRESETS  # noqa: E402
+from hyojo.core.naming import BLINK_NAMES, PRESETS  # noqa: E402
 
 
 @pytest.mark.parametrize("preset", ["hyojo", "vrm", "mmd"])
@@ -13,7 +13,7 @@ def test_naming_presets(scene, mesh_db, preset):
     obj.hyojo.naming = preset
     assert bpy.ops.hyojo.add_expression_keys() == {"FINISHED"}
     names = [k.name for k in obj.data.shape_keys.key_blocks]
-    assert names == ["Basis"] + list(PRESETS[preset].values())
+    assert names == ["Basis"] + list(PRESETS[preset].values()) + [BLINK_NAMES[preset]]
 
 
 def test_add_landmarks_roughly_in_place_and_only_once(scene, mesh_db, mesh_db_dir):

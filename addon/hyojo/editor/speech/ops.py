@@ -18,7 +18,7 @@ class HYOJO_OT_animate_speech(FaceOperator):
     def execute(self, context):
         s = context.scene.hyojo_speech
         obj = context.active_object
-        options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming, per_frame=s.baked)
+        options = dict(easing="sigmoid", a=s.easing_a, naming=obj.hyojo.naming, per_frame=s.baked, blinks=s.blinks)
         sound = s.audio_file or None
         start = s.start_frame if s.start == "FRAME" else (api.next_start_frame(obj) or s.start_frame)
         try:

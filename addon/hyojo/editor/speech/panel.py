@@ -34,7 +34,9 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         else:
             layout.label(text=iface_("Starts at frame %d") % api.next_start_frame(context.active_object))
         layout.prop(s, "easing_a")
-        layout.prop(s, "baked")
+        row = layout.row()
+        row.prop(s, "blinks")
+        row.prop(s, "baked")
         if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")

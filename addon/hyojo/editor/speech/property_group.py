@@ -36,6 +36,9 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
     start_frame: bpy.props.IntProperty(name="Start Frame", default=1,
                                        description="The frame the utterance starts on (with At Frame, or when the "
                                                    "face has no utterance yet)")
+    blinks: bpy.props.BoolProperty(name="Blinks", default=True,
+                                   description="Blink while speaking, about 26 times a minute as people do in "
+                                               "conversation (needs the blink key, made with the expression keys)")
     baked: bpy.props.BoolProperty(name="Baked", default=False,
                                   description="A key on every frame instead of a few editable Bezier keys per mouth "
                                               "shape: follows the easing exactly, not meant for editing by hand")
