@@ -1,4 +1,5 @@
 """What every operator shares: turning errors into reports with a details dialog, and progress."""
+import textwrap
 import traceback
 
 import bpy
@@ -56,6 +57,10 @@ class Progress:
             self.workspace.status_text_set(None)
 
 
+# Characters a line of the 700-pixel Error Details dialog holds at Blender's default text size.
+ERROR_LINE_CHARS = 90
+
+
 class HYOJO_OT_show_error_details(bpy.types.Operator):
     """Show the details of Hyojo's last error"""
     bl_idname = "hyojo.show_error_details"
@@ -68,5 +73,7 @@ class HYOJO_OT_show_error_details(bpy.types.Operator):
         return context.window_manager.invoke_props_dialog(self, width=700)
 
     def draw(self, context):
-        for line in (context.window_manager.hyojo_last_error or "No error.").splitlines()[-30:]:
-            self.layout.label(text=line)
+        # the whole message, wrapped to the dialog's width (a label shows one line and cuts it off)
+        for line in (context.window_manager.hyojo_last_error or "No error.").splitlines():
+            for piece in textwrap.wrap(line, ERROR_LINE_CHARS, subsequent_indent="    ") or [""]:
+                self.layout.label(text=piece)

@@ -4,6 +4,7 @@ JA_JP = {
     "Database": "データベース",
     "Scan Database": "データベースを読み込む",
     "Import Meshes": "メッシュを読み込む",
+    "%d meshes will be imported (of %d)": "%d 個のメッシュを読み込みます（全 %d 個）",
     "Save Landmarks": "特徴点を保存",
     "Template": "テンプレート",
     "Template Landmarks": "テンプレートの特徴点",

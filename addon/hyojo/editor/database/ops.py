@@ -21,6 +21,9 @@ LANDMARKS_FILE = "hyojo_landmarks"  # object property: its landmarks file
 LANDMARK_SIZE = 0.006
 
 
+iface_ = bpy.app.translations.pgettext_iface
+
+
 class HYOJO_OT_scan_database(bpy.types.Operator):
     """List the subjects and expressions of the database folder"""
     bl_idname = "hyojo.scan_database"
@@ -67,19 +70,39 @@ def _import_mesh(root, subject, expression, path):
 
 
 class HYOJO_OT_import_database(bpy.types.Operator):
-    """Import the database's meshes (all, or one subject) into a collection, with landmark empties"""
+    """Import the database's meshes (all, or one subject) into a collection, with landmark empties; asks first"""
     bl_idname = "hyojo.import_database"
     bl_label = "Import Meshes"
     bl_options = {"REGISTER", "UNDO"}
     subject: bpy.props.StringProperty(name="Subject", description="Only this subject (empty: all)")
 
+    def _meshes(self, context):
+        """[(subject, expression)] to import, with {(subject, expression): path}."""
+        subjects, files = scan_database_folder(api.bpy_path(settings(context).database_dir))
+        keys = [(sub, e) for sub in subjects for e in ALL_EXPRESSIONS
+                if (sub, e) in files and (not self.subject or sub == self.subject)]
+        return keys, files
+
+    def invoke(self, context, event):
+        """A whole database can be thousands of objects: say how many, and offer one subject."""
+        try:
+            self._all = len(self._meshes(context)[0])
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        return context.window_manager.invoke_props_dialog(self, width=360)
+
+    def draw(self, context):
+        self.layout.prop(self, "subject")
+        try:
+            count = len(self._meshes(context)[0])
+        except Exception:  # noqa: BLE001 - execute reports it
+            count = 0
+        self.layout.label(text=iface_("%d meshes will be imported (of %d)") % (count, getattr(self, "_all", count)))
+
     def execute(self, context):
-        s = settings(context)
         progress = Progress(context, "Hyojo: importing")
         try:
-            subjects, files = scan_database_folder(api.bpy_path(s.database_dir))
-            keys = [(sub, e) for sub in subjects for e in ALL_EXPRESSIONS
-                    if (sub, e) in files and (not self.subject or sub == self.subject)]
+            keys, files = self._meshes(context)
             if not keys:
                 self.report({"ERROR"}, "No meshes for subject %r" % self.subject)
                 return {"CANCELLED"}

@@ -8,7 +8,7 @@ MISSING, PRESENT, REGISTERED, FAILED = "0", "1", "R", "F"
 
 class HyojoDatabaseRow(bpy.types.PropertyGroup):
     # name: the subject id; present: MISSING, PRESENT, REGISTERED onto the template or FAILED per expression
-    present: bpy.props.StringProperty()
+    present: bpy.props.StringProperty(description="The subject's expressions found in the folder")
 
 
 class DatabaseSettings:

@@ -19,11 +19,14 @@ def _update_strength(expression):
 
 def _strength(expression):
     return bpy.props.FloatProperty(name=expression, default=1.0, soft_min=0.0, soft_max=3.0, min=-2.0, max=6.0,
-                                   description="Strength q of the transfer vector (0 = the database mean)",
+                                   description="Strength of this expression on the face: 1 as the database's "
+                                               "people make it, 0 the database's average face, above 1 stronger "
+                                               "(the key updates while you drag)",
                                    update=_update_strength(expression))
 
 
-_NAMING = bpy.props.EnumProperty(name="Names", default="hyojo", items=[
+_NAMING = bpy.props.EnumProperty(name="Names", default="hyojo", description="What the shape keys are called, "
+                                 "so other add-ons (VRM, mmd_tools) drive them directly", items=[
     ("hyojo", "Hyojo", "a, i, u, e, o, smile_closed, smile_open"),
     ("vrm", "VRM", "aa, ih, ou, ee, oh, relaxed, happy (VRM add-on)"),
     ("mmd", "MMD", "あ, い, う, え, お, にやり, ワ (mmd_tools)")])

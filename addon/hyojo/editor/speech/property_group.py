@@ -8,7 +8,8 @@ from ...core.speech.voice import DEFAULT_PITCH, DEFAULT_RATE, RATE_RANGE
 class HyojoSpeechSettings(bpy.types.PropertyGroup):
     # The voice: none (timing from the rate), espeak-ng, a VOICEVOX query or .lab file with its WAV,
     # or the artist's own recording; or a whole script.
-    source: bpy.props.EnumProperty(name="Voice", default="TEXT", items=[
+    source: bpy.props.EnumProperty(name="Voice", default="TEXT", description="What the face says and what times it",
+                                   items=[
         ("TEXT", "None", "Type the words; timing from the speaking rate, no sound"),
         ("ESPEAK", "espeak-ng", "Type the words; espeak-ng says them (a robotic offline voice): "
                                 "its WAV becomes a sound strip and the keys follow it"),
@@ -51,4 +52,6 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
                                      description="Read kanji as their kana are written (映像 e i o u, as the paper "
                                                  "spells its words) instead of as said (e e o o)")
     # The last Animate's reading warnings, one per line, shown in the panel until the next run.
-    reading_warnings: bpy.props.StringProperty(name="Reading Warnings", default="")
+    reading_warnings: bpy.props.StringProperty(name="Reading Warnings", default="",
+                                               description="Words the last Animate read by a fallback (shown "
+                                                           "until the next run)")
