@@ -36,6 +36,15 @@ class SidebarPanel:
     bl_category = "Hyojo"
 
 
+def labelled(layout, data, prop):
+    """A field under its own label: at the sidebar's default width a label beside a field has
+    about 45 pixels and cuts off longer words ("Fram...", "テキ...")."""
+    column = layout.column(align=True)
+    column.label(text=data.bl_rna.properties[prop].name)
+    column.prop(data, prop, text="")
+    return column
+
+
 class Progress:
     """Blender's progress bar and status text for long work, as a (fraction, text) callback."""
     STEPS = 1000  # the bar's resolution: a tenth of a percent

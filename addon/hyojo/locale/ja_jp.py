@@ -33,7 +33,7 @@ JA_JP = {
     "Render": "レンダリング",
     "Set Up Camera and Lights": "カメラと照明を設定",
     "Render Clip": "動画をレンダリング",
-    "Render Contact Sheet": "コンタクトシートをレンダリング",
+    "Render Contact Sheet": "コンタクトシートを作成",
     "Frames": "フレーム",
     "Scene Range": "シーンの範囲",
     "Speech": "発話",

@@ -3,7 +3,7 @@ import bpy
 
 from ...blender.face_parts import has_pack_topology
 from ...core.errors import HyojoError
-from ..common import SidebarPanel
+from ..common import SidebarPanel, labelled
 
 
 def _in_pack_topology(obj):
@@ -23,18 +23,18 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.prop(s, "engine", text="")
         row.prop(s, "view", text="")
-        row = layout.row(align=True)
-        row.prop(s, "resolution_x")
-        row.prop(s, "resolution_y")
-        row = layout.row(align=True)
-        row.prop(s, "samples")
-        row.prop(s, "captions")
+        # one number a row: two side by side cut their names off at the default width ("Widt", "Heig")
+        column = layout.column(align=True)
+        column.prop(s, "resolution_x")
+        column.prop(s, "resolution_y")
+        column.prop(s, "samples")
+        layout.prop(s, "captions")
         layout.operator("hyojo.setup_render", icon="CAMERA_DATA")
         obj = context.active_object
         if obj is not None and obj.type == "MESH" and not _in_pack_topology(obj):
             layout.label(text="No eyes or teeth: not the face pack's topology", icon="INFO")
-        layout.prop(s, "movie_path")
-        layout.prop(s, "clip_range")
+        labelled(layout, s, "movie_path")
+        labelled(layout, s, "clip_range")
         if s.clip_range == "CHOSEN":
             row = layout.row(align=True)
             row.prop(s, "clip_first")
@@ -45,7 +45,7 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
             layout.operator("hyojo.cancel_render", icon="CANCEL")
         else:
             layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")
-        layout.prop(s, "sheet_path")
+        labelled(layout, s, "sheet_path")
         layout.operator("hyojo.render_contact_sheet", icon="IMAGE_DATA")
-        layout.prop(s, "gltf_path")
+        labelled(layout, s, "gltf_path")
         layout.operator("hyojo.export_gltf", icon="EXPORT")

@@ -2,7 +2,7 @@
 import bpy
 
 from ... import api
-from ..common import SidebarPanel
+from ..common import SidebarPanel, labelled
 
 iface_ = bpy.app.translations.pgettext_iface
 
@@ -16,7 +16,7 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         layout.prop(s, "source")
         if s.source in ("TEXT", "ESPEAK", "RECORDING"):
-            layout.prop(s, "text")
+            labelled(layout, s, "text")
         if s.source == "TEXT":
             layout.prop(s, "rate")
         elif s.source == "ESPEAK":
@@ -24,9 +24,9 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
             row.prop(s, "voice_rate")
             row.prop(s, "voice_pitch")
         elif s.source != "RECORDING":
-            layout.prop(s, "timing_file")
+            labelled(layout, s, "timing_file")
         if s.source != "SCRIPT":
-            layout.prop(s, "audio_file")
+            labelled(layout, s, "audio_file")
             layout.prop(s, "smile")
         layout.prop(s, "start")
         if s.start == "FRAME" or context.active_object is None or api.next_start_frame(context.active_object) is None:
