@@ -11,13 +11,13 @@ from .face import (BINDING_PROPERTY, add_expression_shape_keys, binding_of, fit_
                    update_expression_key)
 from .export import export_gltf
 from .model import build_model, load_model
-from .render import (add_face_parts, clip_frames, parts_missing_reason, render_clip, render_contact_sheet,
-                     setup_render, start_render_clip)
+from .render import (add_face_parts, clip_frames, contact_sheet_tiles, parts_missing_reason, render_clip,
+                     render_contact_sheet, setup_render, start_render_clip)
 from .speech import (animate_espeak, animate_expression, animate_lab, animate_recording, animate_script,
                      animate_text, animate_timeline, animate_voicevox, bake_shapes, next_start_frame)
 
 __all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "animate_espeak", "animate_expression",
-           "clip_frames", "start_render_clip",
+           "clip_frames", "contact_sheet_tiles", "start_render_clip",
            "animate_lab", "animate_recording", "animate_script", "animate_text", "animate_timeline",
            "animate_voicevox", "bake_shapes", "binding_of", "bpy_path", "build_model", "export_gltf", "fit_face",
            "landmark_name", "landmarks_from_empties", "load_model", "next_start_frame", "parts_missing_reason",

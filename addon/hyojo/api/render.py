@@ -71,15 +71,30 @@ def render_clip(scene, obj, path, progress=None, **setup):
     return render.render_movie(scene, bpy_path(path), *span, progress=progress)
 
 
+def contact_sheet_tiles(obj):
+    """[(frame, label)] of obj's speech: one tile per spoken mora (each frame once), labelled
+    "utterance: kana", or one per full-weight key when the speech carries no morae."""
+    from ..blender import speech_keys
+    tiles, seen = [], set()
+    for u in speech_keys.spoken_utterances(obj.data.shape_keys):
+        for frame, kana in u["mora_frames"]:
+            if frame not in seen:
+                seen.add(frame)
+                tiles.append((frame, "%s: %s" % (u["label"], kana)))
+    return tiles or [(f, "frame %d" % f) for f in speech_keys.peak_frames(obj.data.shape_keys)]
+
+
 def render_contact_sheet(scene, obj, path, progress=None, **setup):
-    """One tile per mouth target of obj's speech, tiled into a PNG after setup_render(scene, obj,
-    **setup); progress(tiles done, tiles) after each. Returns (path, tiles, grid)."""
-    from ..blender import render, speech_keys
-    frames = speech_keys.peak_frames(obj.data.shape_keys)
-    if not frames:
+    """One labelled tile per spoken mora of obj's speech (contact_sheet_tiles), tiled into a PNG
+    after setup_render(scene, obj, **setup); progress(tiles done, tiles) after each. Returns
+    (path, tiles, grid)."""
+    from ..blender import render
+    tiles = contact_sheet_tiles(obj)
+    if not tiles:
         raise HyojoError("No Hyojo speech on %s; use Animate first" % obj.name)
     setup_render(scene, obj, **setup)
-    return render.contact_sheet(scene, frames, bpy_path(path), progress=progress)
+    return render.contact_sheet(scene, [f for f, _ in tiles], bpy_path(path), labels=[t for _, t in tiles],
+                                progress=progress)
 
 
 def clip_frames(scene, obj, which="SCENE", chosen=None):

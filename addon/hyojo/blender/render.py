@@ -210,8 +210,7 @@ def contact_sheet(scene, frames, path, columns=6, labels=None, progress=None):
         columns = min(columns, len(tiles))
         rows = (len(tiles) + columns - 1) // columns
         h, w = tiles[0].shape[:2]
-        sheet = np.zeros((rows * h, columns * w, 4), np.float32)
-        sheet[..., 3] = 1
+        sheet = np.zeros((rows * h, columns * w, 4), np.float32)   # cells after the last tile stay transparent
         for k, tile in enumerate(tiles):
             r = rows - 1 - k // columns  # Blender images start at the bottom row
             sheet[r * h:(r + 1) * h, (k % columns) * w:(k % columns + 1) * w] = tile
