@@ -1,7 +1,10 @@
 """Sidebar section Animate."""
 import bpy
 
-from ..common import SidebarPanel
+from ... import api
+from ..common import SidebarPanel, labelled
+
+iface_ = bpy.app.translations.pgettext_iface
 
 
 class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
@@ -13,7 +16,7 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         layout.prop(s, "source")
         if s.source in ("TEXT", "ESPEAK", "RECORDING"):
-            layout.prop(s, "text")
+            labelled(layout, s, "text")
         if s.source == "TEXT":
             layout.prop(s, "rate")
         elif s.source == "ESPEAK":
@@ -21,13 +24,19 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
             row.prop(s, "voice_rate")
             row.prop(s, "voice_pitch")
         elif s.source != "RECORDING":
-            layout.prop(s, "timing_file")
+            labelled(layout, s, "timing_file")
         if s.source != "SCRIPT":
-            layout.prop(s, "audio_file")
+            labelled(layout, s, "audio_file")
             layout.prop(s, "smile")
-        row = layout.row(align=True)
-        row.prop(s, "start_frame")
-        row.prop(s, "easing_a")
+        layout.prop(s, "start")
+        if s.start == "FRAME" or context.active_object is None or api.next_start_frame(context.active_object) is None:
+            layout.prop(s, "start_frame")
+        else:
+            layout.label(text=iface_("Starts at frame %d") % api.next_start_frame(context.active_object))
+        layout.prop(s, "easing_a")
+        row = layout.row()
+        row.prop(s, "blinks")
+        row.prop(s, "baked")
         if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")
