@@ -18,6 +18,7 @@
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/mesh.hpp"
 #include "hyojo/mesh/ply_header.hpp"
+#include "hyojo/mesh/point_cloud_io.hpp"
 
 namespace hyojo {
 namespace {
@@ -231,12 +232,13 @@ void check_finite(const Eigen::Ref<const RowMatrixX3f>& vertices, const std::str
 Mesh read_mesh(const std::string& path) {
   silence_openmesh();
   const std::string ext = lower_extension(path);
-  if (ext != ".obj" && ext != ".ply")
-    throw Error(path + ": unsupported file type '" + ext + "' (use .obj or .ply)");
+  if (ext != ".obj" && ext != ".ply" && ext != ".xyz")
+    throw Error(path + ": unsupported file type '" + ext + "' (use .obj, .ply or .xyz)");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": file not found");
   const uint64_t size = std::filesystem::file_size(path, ec);
   if (ec || size == 0) throw Error(path + ": file is empty");
+  if (ext == ".xyz") return read_xyz(path);
   PlyHeader ply;
   ObjLineCounts obj_lines;
   if (ext == ".ply") ply = check_ply_file(path, size);
