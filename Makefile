@@ -6,6 +6,7 @@ DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
 .PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align clean
+.PHONY: bench-auto-landmarks
 .PHONY: fuzz test-sanitize
 
 all: build
@@ -91,6 +92,11 @@ bench-align: build
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 	$(PYTHON) bench/bench_prior_span.py --write-docs
+
+# Automatic landmarks on 40 heads in random poses and sizes (half from ../shared's corpus when it
+# exists), some decimated and subdivided, and the keys they give (about 15 minutes on 2 cores).
+bench-auto-landmarks: build
+	cd bench && $(PYTHON) bench_auto_landmarks.py --write-docs
 
 # ---- hardening: fuzzing and sanitizer builds (docs/bad-input.md) ----
 # libFuzzer (clang, ASan+UBSan) on the model, mesh and landmark readers, FUZZ_SECONDS each.
