@@ -10,6 +10,7 @@ from ..blender.paths import bpy_path
 from .face import (BINDING_PROPERTY, add_expression_shape_keys, binding_of, fit_face, register_face,
                    update_expression_key)
 from .export import export_gltf
+from .landmarks import auto_place_landmarks, landmark_warning, snap_landmarks_to_surface
 from .model import build_model, load_model
 from .render import add_face_parts, parts_missing_reason, render_clip, render_contact_sheet, setup_render
 from .speech import (animate_espeak, animate_expression, animate_lab, animate_recording, animate_script,
@@ -17,6 +18,6 @@ from .speech import (animate_espeak, animate_expression, animate_lab, animate_re
 
 __all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "animate_espeak", "animate_expression",
            "animate_lab", "animate_recording", "animate_script", "animate_text", "animate_timeline",
-           "animate_voicevox", "bake_shapes", "binding_of", "bpy_path", "build_model", "export_gltf", "fit_face",
-           "landmark_name", "landmarks_from_empties", "load_model", "parts_missing_reason", "register_face",
-           "render_clip", "render_contact_sheet", "setup_render", "update_expression_key"]
+           "animate_voicevox", "auto_place_landmarks", "bake_shapes", "binding_of", "bpy_path", "build_model", "export_gltf", "fit_face",
+           "landmark_name", "landmark_warning", "landmarks_from_empties", "load_model", "parts_missing_reason", "register_face",
+           "render_clip", "render_contact_sheet", "setup_render", "snap_landmarks_to_surface", "update_expression_key"]

@@ -28,6 +28,14 @@ class FaceOperator(bpy.types.Operator):
         return obj is not None and obj.type == "MESH"
 
 
+class ObjectModeFaceOperator(FaceOperator):
+    """Shape keys and landmarks are edited on the object, so these wait for Object Mode."""
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and context.mode == "OBJECT"
+
+
 class SidebarPanel:
     """Where every Hyojo panel lives: the 3D view's sidebar, tab Hyojo."""
     bl_space_type = "VIEW_3D"
