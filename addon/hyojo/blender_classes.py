@@ -84,9 +84,11 @@ def register():
         _registered.append(cls)
     for (owner, name), prop in zip(SETTINGS, _setting_properties()):
         setattr(getattr(bpy.types, owner), name, prop)
-    from .editor.model.ops import reload_model_on_open
+    from .editor.model.ops import rebase_model_paths, reload_model_on_open
     bpy.app.handlers.load_post.append(reload_model_on_open)
     _handlers.append((bpy.app.handlers.load_post, reload_model_on_open))
+    bpy.app.handlers.save_post.append(rebase_model_paths)
+    _handlers.append((bpy.app.handlers.save_post, rebase_model_paths))
     from .editor.landmarks.ops import mirror_moved_landmarks
     bpy.app.handlers.depsgraph_update_post.append(mirror_moved_landmarks)
     _handlers.append((bpy.app.handlers.depsgraph_update_post, mirror_moved_landmarks))

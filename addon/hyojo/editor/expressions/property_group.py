@@ -12,8 +12,11 @@ def _update_strength(expression):
         try:
             model = api.load_model(context.scene.hyojo.model_path)
             api.update_expression_key(obj, model, expression, getattr(self, "strength_" + expression), self.naming)
-        except Exception as error:  # noqa: BLE001 - a slider must never raise into the UI
+        except Exception as error:  # noqa: BLE001 - a slider must never raise into the UI: the Model panel says it
+            context.scene.hyojo.model_error = "The %s slider did nothing: %s" % (expression, error)
             print("Hyojo: strength update failed: %s" % error)
+        else:
+            context.scene.hyojo.model_error = ""
     return update
 
 

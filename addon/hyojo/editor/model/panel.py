@@ -5,6 +5,16 @@ from ..common import SidebarPanel
 from .property_group import settings
 
 
+def _missing_model(model_path):
+    """(what the panel says, icon) when the model file is not where its path points, or None."""
+    import os
+    from ...blender.paths import absolute_path
+    path = absolute_path(model_path)
+    if path is None:
+        return ("Unsaved .blend: Build asks where the model goes", "INFO") if model_path else None
+    return None if os.path.exists(path) else ("Model not found: %s" % os.path.basename(path), "ERROR")
+
+
 class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
     bl_label = "Model"
     bl_idname = "HYOJO_PT_model"
@@ -27,6 +37,14 @@ class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
         row.operator("hyojo.build_model", icon="MODIFIER")
         row.operator("hyojo.load_model", icon="FILE_FOLDER")
         row.operator("hyojo.save_model_as", icon="FILE_TICK", text="")
+        missing = _missing_model(s.model_path)
+        if missing:
+            box = layout.box()
+            box.label(text=missing[0], icon=missing[1])
+            box.operator("hyojo.load_model", text="Locate Model", icon="VIEWZOOM")
+        if s.model_error:
+            box = layout.box()
+            box.label(text=s.model_error, icon="ERROR")
         if s.model_loaded:
             box = layout.box()
             box.label(text="%d subjects, %s" % (s.model_subjects, s.model_method))

@@ -5,9 +5,21 @@ from ...core.model.model import DEFAULT_VARIANCE
 from ..database.property_group import DatabaseSettings
 
 
+def _remember_absolute(self, context):
+    """Keeps the file a model path names, so the path can be rebased when the .blend moves."""
+    from ...blender.paths import absolute_path
+    self.model_path_absolute = absolute_path(self.model_path) or ""
+
+
 class HyojoSceneSettings(DatabaseSettings, bpy.types.PropertyGroup):
     model_path: bpy.props.StringProperty(name="Model File", subtype="FILE_PATH", default="//face.hyojo",
-                                         description="The .hyojo model; it is reloaded when the .blend opens")
+                                         update=_remember_absolute,
+                                         description="The .hyojo model; it is reloaded when the .blend opens "
+                                                     "(// is the .blend's folder: save the .blend first)")
+    # The absolute file model_path named when it was set (relative paths are rebased onto it).
+    model_path_absolute: bpy.props.StringProperty(options={"HIDDEN"})
+    # The last error of the live strength sliders, shown in the Model panel until the next success.
+    model_error: bpy.props.StringProperty(options={"HIDDEN"})
     method: bpy.props.EnumProperty(name="Method", default="rbf", items=[
         ("rbf", "SVM RBF", "Transfer vectors follow the gradient of an RBF-kernel SVM (curved paths)"),
         ("linear", "SVM Linear", "Transfer vectors are the weights of a linear SVM"),
