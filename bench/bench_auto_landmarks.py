@@ -68,9 +68,7 @@ def main():
     pack = load_face_pack()
     rng = np.random.default_rng(SEED)
     with tempfile.TemporaryDirectory() as folder:
-        print("bench: building a model from 12 sample people ...", flush=True)
-        model = build_model(load_database(write_sample_database(os.path.join(folder, "db"), 12, seed=SEED)),
-                            method="linear")
+        model = None
         from_corpus = args.heads // 2 if os.path.exists(MAKE_FACE_DB) else 0
         heads = [("pack", pack_head(pack, rng.normal(size=pack.identity_mode_count), rng))
                  for _ in range(args.heads - from_corpus)]
@@ -87,8 +85,11 @@ def main():
                 fit = place_landmarks(h.vertices, h.face_offsets, h.face_indices, pack)
                 seconds = time.perf_counter() - t
                 median, worst = landmark_error_mm(fit.landmarks, h.landmarks, h.scale, pack)
-                keyed = k < args.keyed or (source == "corpus" and k - (args.heads - from_corpus) < args.keyed // 2) \
-                    or mesh_kind != "own"
+                keyed = k < args.keyed or (source == "corpus" and k - (args.heads - from_corpus) < args.keyed // 2)
+                if keyed and model is None:
+                    print("bench: building a model from 12 sample people ...", flush=True)
+                    model = build_model(load_database(write_sample_database(os.path.join(folder, "db"), 12,
+                                                                            seed=SEED)), method="linear")
                 keys = key_difference_mm(model, h, fit.landmarks, pack) if keyed else (np.nan, np.nan)
                 rows.append((source, mesh_kind, len(h.vertices), median, worst, fit.bend_mm, fit.warning is not None,
                              keys[0], keys[1], seconds))

@@ -52,9 +52,8 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
                 box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
         empties = landmark_empties(obj)
         s = settings(obj)
-        row = layout.row(align=True)
-        row.operator("hyojo.snap_landmarks", icon="SNAP_FACE")
-        row.prop(s, "mirror", toggle=True, icon="MOD_MIRROR")
+        layout.operator("hyojo.snap_landmarks", icon="SNAP_FACE")
+        layout.prop(s, "mirror", toggle=True, icon="MOD_MIRROR")
         layout.operator("hyojo.add_landmarks", icon="EMPTY_AXIS")
         layout.prop(s, "show_picture")
         if s.show_picture:
