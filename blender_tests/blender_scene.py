@@ -75,3 +75,42 @@ def key_positions(obj, name):
     co = np.empty(3 * len(block.data), np.float32)
     block.data.foreach_get("co", co)
     return co.reshape(-1, 3)
+
+
+METRES_PER_CM = 0.01
+
+
+def true_landmarks(mesh_db_dir):
+    """HELD_OUT's landmarks as the database wrote them (the database's frame, cm)."""
+    import os
+    from hyojo.core.model.database import read_landmarks_json
+    truth, _ = read_landmarks_json(os.path.join(mesh_db_dir, HELD_OUT, "neutral.landmarks.json"))
+    return {n: np.asarray(p, float) for n, p in truth.items()}
+
+
+def artist_asset(mesh_db):
+    """HELD_OUT's neutral remeshed (subdivided, triangulated), turned so that Z is up and the face
+    looks along -Y as well as tilted, in metres and far from the origin; returns (object, pose)."""
+    from hyojo.core.sample.heads import random_rotation
+    obj = face_object(mesh_db, remesh=True)
+    r = random_rotation(np.random.default_rng(7))
+    t = np.array([3.0, -2.0, 1.5])
+    co = np.empty(3 * len(obj.data.vertices))
+    obj.data.vertices.foreach_get("co", co)
+    obj.data.vertices.foreach_set("co", (METRES_PER_CM * co.reshape(-1, 3) @ r.T + t).ravel())
+    obj.data.update()
+    return obj, lambda p: METRES_PER_CM * np.asarray(p) @ r.T + t
+
+
+def scene_settings(scene, obj):
+    """Every scene setting a render could touch, as plain values."""
+    import bpy
+    r = scene.render
+    return {"frames": (scene.frame_start, scene.frame_end, scene.frame_current),
+            "resolution": (r.resolution_x, r.resolution_y, r.resolution_percentage), "fps": (r.fps, r.fps_base),
+            "engine": r.engine, "filepath": r.filepath, "format": r.image_settings.file_format,
+            "camera": scene.camera.name if scene.camera else None, "world": scene.world and scene.world.name,
+            "materials": [m.name if m else None for m in obj.data.materials],
+            "objects": sorted(o.name for o in bpy.data.objects),
+            "collections": sorted(c.name for c in bpy.data.collections),
+            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty}

@@ -36,7 +36,10 @@ def test_espeak_voice_is_a_sound_strip_and_the_keys_follow_it(face, tmp_path):
     assert bpy.path.abspath(strip.sound.filepath) == str(wav)
     # the vowel targets sit on espeak-ng's vowel times (the same reading said again)
     expected = [t.vowel_start * 24 for t in voice.speak_text("ブラジル", rate=150).timeline.morae]
-    assert np.all(np.abs(vowel_frames(result, 700) - expected) <= 0.5 + 1e-6)
+    # (to the nearest frame; the first within one, as a mouth at rest takes two frames to open:
+    # no key moves more than 0.6 of its range in a frame)
+    error = np.abs(vowel_frames(result, 700) - expected)
+    assert error[0] <= 1.0 + 1e-6 and np.all(error[1:] <= 0.5 + 1e-6), error
 
 
 def test_recording_is_keyed_at_the_aligned_times(face, tmp_path):

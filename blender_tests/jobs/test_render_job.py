@@ -9,20 +9,8 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
+from blender_scene import scene_settings as settings  # noqa: E402
 from hyojo.core.errors import HyojoError  # noqa: E402
-
-
-def settings(scene, obj):
-    """Every scene setting a render could touch, as plain values."""
-    r = scene.render
-    return {"frames": (scene.frame_start, scene.frame_end, scene.frame_current),
-            "resolution": (r.resolution_x, r.resolution_y, r.resolution_percentage), "fps": (r.fps, r.fps_base),
-            "engine": r.engine, "filepath": r.filepath, "format": r.image_settings.file_format,
-            "camera": scene.camera.name if scene.camera else None, "world": scene.world and scene.world.name,
-            "materials": [m.name if m else None for m in obj.data.materials],
-            "objects": sorted(o.name for o in bpy.data.objects),
-            "collections": sorted(c.name for c in bpy.data.collections),
-            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty}
 
 
 @pytest.fixture

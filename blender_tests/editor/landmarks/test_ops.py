@@ -8,32 +8,11 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
-from blender_scene import HELD_OUT, face_object  # noqa: E402
+from blender_scene import artist_asset, face_object, true_landmarks  # noqa: E402
 
-METRES_PER_CM = 0.01
 MM_PER_M = 1000.0
 MEDIAN_MM = 3.0     # the issue's bounds: auto landmarks' median error ...
 KEYS_P95_MM = 0.5   # ... and keys against keys from the true landmarks
-
-
-def true_landmarks(mesh_db_dir):
-    from hyojo.core.model.database import read_landmarks_json
-    truth, _ = read_landmarks_json(os.path.join(mesh_db_dir, HELD_OUT, "neutral.landmarks.json"))
-    return {n: np.asarray(p, float) for n, p in truth.items()}
-
-
-def artist_asset(mesh_db):
-    """HELD_OUT's neutral remeshed (subdivided, triangulated), turned so that Z is up and the face
-    looks along -Y as well as tilted, in metres and far from the origin; returns (object, pose)."""
-    from hyojo.core.sample.heads import random_rotation
-    obj = face_object(mesh_db, remesh=True)
-    r = random_rotation(np.random.default_rng(7))
-    t = np.array([3.0, -2.0, 1.5])
-    co = np.empty(3 * len(obj.data.vertices))
-    obj.data.vertices.foreach_get("co", co)
-    obj.data.vertices.foreach_set("co", (METRES_PER_CM * co.reshape(-1, 3) @ r.T + t).ravel())
-    obj.data.update()
-    return obj, lambda p: METRES_PER_CM * np.asarray(p) @ r.T + t
 
 
 def test_auto_place_then_generate_on_an_artist_asset(scene, mesh_db, mesh_db_dir):

@@ -21,7 +21,8 @@ def test_export_gltf_writes_the_active_face(keyed_face, tmp_path):
     api.animate_text(keyed_face, "えお", start_frame=5000)
     bpy.context.scene.hyojo_render.gltf_path = str(tmp_path / "face.glb")
     assert bpy.ops.hyojo.export_gltf() == {"FINISHED"}
-    assert target_names(tmp_path / "face.glb") == ["a", "i", "u", "e", "o", "smile_closed", "smile_open"]
+    assert target_names(tmp_path / "face.glb") == ["a", "i", "u", "e", "o", "smile_closed", "smile_open",
+                                                         "hyojo_blink"]
 
 
 def test_export_gltf_refuses_a_mesh_without_keys(addon, tmp_path):
