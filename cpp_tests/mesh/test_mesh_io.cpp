@@ -1,7 +1,10 @@
 // Mesh IO: OBJ and PLY round trips with colours, file order kept, bad files named in errors.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <fstream>
+#include <future>
 
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/mesh.hpp"
@@ -128,6 +131,49 @@ TEST(MeshIo, DamagedPlyHeadersAreRefusedBeforeOpenMeshSeesThem) {
     EXPECT_NE(message.find(expected), std::string::npos) << bytes << "\n-> " << message;
     EXPECT_NE(message.find("bad.ply"), std::string::npos) << message;
   }
+}
+
+TEST(MeshIo, ElementLinesThatHangOpenMeshAreRefusedWithinADeadline) {
+  // Each of these element lines, given to OpenMesh 9.0's PLY reader directly, never returns
+  // (its header loop reads words until end_header from a stream whose count read failed; "-1"
+  // throws bad_alloc instead). The header check refuses them before OpenMesh runs; the deadline
+  // makes a regression fail here instead of hanging the suite.
+  const std::string rest = "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                           "property list uchar int vertex_indices\nend_header\n" + kPlyBody;
+  for (const std::string line : {"element vertex abc", "element vertex", "element", "element 3",
+                                 "element vertex 99999999999", "element vertex 4294967296", "element vertex -1"}) {
+    const std::string bytes = "ply\nformat ascii 1.0\n" + line + "\n" + rest;
+    auto reading = std::async(std::launch::async, [bytes] { return mesh_error("hang.ply", bytes); });
+    if (reading.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+      ADD_FAILURE() << "'" << line << "' still reading after 20 s";
+      std::_Exit(1);  // the reader thread cannot be stopped; waiting for it would hang ctest
+    }
+    const std::string message = reading.get();
+    EXPECT_NE(message.find("hang.ply: damaged PLY header (line 3: '" + line), std::string::npos)
+        << line << " -> " << message;
+  }
+}
+
+TEST(MeshIo, FaceListsShorterThanDeclaredAreRefused) {
+  // A binary face list whose count byte claims 200 corners: the body is long enough for the
+  // header's least size, but the reader runs off the end; either OpenMesh says so or fewer faces
+  // than declared come back, and both must be an error naming the file.
+  std::string body;
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  body.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const int corners[3] = {0, 1, 2};
+  for (unsigned char count : {3, 200, 3}) {
+    body.push_back(static_cast<char>(count));
+    body.append(reinterpret_cast<const char*>(corners), sizeof corners);
+  }
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 3\n"
+                           "property list uchar int vertex_indices\nend_header\n";
+  const std::string message = mesh_error("short_faces.ply", head + body);
+  EXPECT_NE(message.find("short_faces.ply"), std::string::npos) << message;
+  EXPECT_TRUE(message.find("3 faces in the file but") != std::string::npos ||
+              message.find("cannot be parsed as ply") != std::string::npos)
+      << message;
 }
 
 TEST(MeshIo, FilesCutShortAreRefusedByTheirCounts) {
