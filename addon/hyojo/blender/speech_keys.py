@@ -84,12 +84,36 @@ def spoken_utterances(key):
     return sorted(spoken, key=lambda u: u["start_frame"])
 
 
+def _strips_overlapping(track, first_frame, last_frame):
+    """The strips of `track` that overlap [first_frame, last_frame]. Blender keeps a track's strips
+    in time order without overlaps, so a binary search finds the first: keying a script's lines one
+    after another then costs log(strips) per line, not every strip of the timeline."""
+    strips = track.strips
+    lo, hi = 0, len(strips)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if strips[mid].frame_end < first_frame:
+            lo = mid + 1
+        else:
+            hi = mid
+    found = []
+    while lo < len(strips) and strips[lo].frame_start <= last_frame:
+        found.append(strips[lo])
+        lo += 1
+    return found
+
+
 def remove_utterances(key, first_frame, last_frame):
     """Remove Hyojo's utterance strips (and their actions) that overlap [first_frame, last_frame]."""
+    ad = key.animation_data if key is not None else None
+    if ad is None:
+        return 0
     removed = 0
-    for track, strip in utterance_strips(key):
-        if strip.frame_start <= last_frame and strip.frame_end >= first_frame:
+    for track in ad.nla_tracks:
+        for strip in _strips_overlapping(track, first_frame, last_frame):
             action = strip.action
+            if action is None or UTTERANCE_TAG not in action:
+                continue
             track.strips.remove(strip)
             if action.users == 0:
                 bpy.data.actions.remove(action)
