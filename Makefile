@@ -5,8 +5,8 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align clean
-.PHONY: fuzz test-sanitize
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-scan-memory clean
+.PHONY: fuzz test-sanitize test-tsan
 
 all: build
 
@@ -88,6 +88,10 @@ bench-reading: deps
 bench-align: build
 	$(PYTHON) bench/bench_align.py --write-docs
 
+# Peak memory of registering one scan at ~80k, ~320k and ~1.2M points, each in a fresh process.
+bench-scan-memory: build
+	$(PYTHON) bench/bench_scan_memory.py --write-docs
+
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 	$(PYTHON) bench/bench_prior_span.py --write-docs
@@ -106,5 +110,9 @@ fuzz: deps
 test-sanitize: deps
 	bin/test-sanitize
 
+# The core's C++ tests of registration and face fit (OpenMP) under clang's ThreadSanitizer.
+test-tsan: deps
+	bin/test-tsan
+
 clean:
-	rm -rf $(BUILD) build-fuzz build-sanitize addon/hyojo/_native*.so
+	rm -rf $(BUILD) build-fuzz build-sanitize build-tsan addon/hyojo/_native*.so

@@ -4,6 +4,8 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MAKE_FACE_DB = os.path.join(os.path.dirname(REPO), "shared", "tools", "make_face_db.py")
 sys.path.insert(0, os.path.join(REPO, "addon"))
@@ -40,3 +42,14 @@ def write_docs_section(name, lines, doc="benchmarks.md"):
     else:
         text = text.rstrip() + "\n\n" + section + "\n"
     write_text_atomically(path, text)
+
+
+def subdivide(v, f):
+    """Each triangle into four through its edge midpoints (the surface is unchanged)."""
+    e = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+    unique, inverse = np.unique(e, axis=0, return_inverse=True)
+    mid = inverse.reshape(3, -1).T + len(v)
+    v2 = np.vstack([v, (v[unique[:, 0]] + v[unique[:, 1]]) / 2])
+    a, b, c = f.T
+    ab, bc, ca = mid.T
+    return v2, np.vstack([np.c_[a, ab, ca], np.c_[ab, b, bc], np.c_[ca, bc, c], np.c_[ab, bc, ca]])

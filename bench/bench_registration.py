@@ -11,22 +11,11 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import make_face_db, write_docs_section  # noqa: E402
+from bench_common import make_face_db, subdivide, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.scan.parallel import available_cores  # noqa: E402
 from hyojo.core.scan.registration import read_landmarks, register_database, register_files, tracking_options  # noqa: E402
-
-
-def subdivide(v, f):
-    """Each triangle into four through its edge midpoints (the surface is unchanged)."""
-    e = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
-    unique, inverse = np.unique(e, axis=0, return_inverse=True)
-    mid = inverse.reshape(3, -1).T + len(v)
-    v2 = np.vstack([v, (v[unique[:, 0]] + v[unique[:, 1]]) / 2])
-    a, b, c = f.T
-    ab, bc, ca = mid.T
-    return v2, np.vstack([np.c_[a, ab, ca], np.c_[ab, b, bc], np.c_[ca, bc, c], np.c_[ab, bc, ca]])
 
 
 def main():
