@@ -11,6 +11,13 @@ if(TARGET nanoflann::nanoflann)
 endif()
 target_compile_options(hyojo_core PRIVATE -Wall -Wextra)
 
+# A ThreadSanitizer build (bin/test-tsan) leaves model.cpp uninstrumented: its target_clones
+# resolver runs while the program is being loaded, before TSan's runtime exists, and crashes there.
+option(HYOJO_TSAN "ThreadSanitizer build: model.cpp without -fsanitize=thread" OFF)
+if(HYOJO_TSAN)
+  set_source_files_properties(core/src/hyojo/model/model.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=thread)
+endif()
+
 if(HYOJO_BUILD_PYTHON)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
