@@ -1,5 +1,5 @@
 """A mutation fuzzer for the Python text readers: clip scripts, SRT subtitles, .lab labels and
-VOICEVOX queries. They are pure Python, so libFuzzer's coverage cannot see into them, and their
+VOICEVOX queries, as text and (one input in 16) as files with bytes flipped. They are pure Python, so libFuzzer's coverage cannot see into them, and their
 one way to fail is an exception that is not HyojoError (a traceback for the user) or a slow
 input; random mutations of real files, with the tokens their parsers branch on, find both.
 
@@ -8,7 +8,9 @@ usage: fuzz_text_readers.py SECONDS [CRASH_DIR]   prints executions; exit 1 on a
 import json
 import os
 import random
+import shutil
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "addon"))
@@ -69,16 +71,40 @@ def read(kind, text):
     return timing.timing_from_voicevox(query, 24, name="fuzz.json")
 
 
+EXTENSIONS = {"script": ".txt", "srt": ".srt", "lab": ".lab", "lab100ns": ".lab", "voicevox": ".json"}
+
+
+def read_file(kind, text, rng, folder):
+    """The readers users call, from a file: the text's UTF-8 with a few bytes flipped (a file saved
+    in another encoding, a BOM, a cut character), so decoding is fuzzed too."""
+    data = bytearray(text.encode("utf-8", "surrogatepass"))
+    for _ in range(rng.randint(0, 3)):
+        if data:
+            data[rng.randrange(len(data))] = rng.randrange(256)
+    path = os.path.join(folder, "fuzz" + EXTENSIONS[kind])
+    with open(path, "wb") as f:
+        f.write(bytes(data))
+    if kind in ("script", "srt"):
+        return script.read_script(path)
+    if kind.startswith("lab"):
+        return timing.read_lab(path, 24)
+    return timing.timing_from_voicevox(timing.read_voicevox_query(path), 24, name=path)
+
+
 def main(seconds, crash_dir):
     rng = random.Random(int(os.environ.get("FUZZ_SEED", "1")))
     counts, failures, deadline = {k: 0 for k in SEEDS}, 0, time.monotonic() + seconds
     pools = {k: [v] for k, v in SEEDS.items()}
+    scratch = tempfile.mkdtemp(prefix="hyojo-fuzz-text-")
     while time.monotonic() < deadline:
         kind = rng.choice(list(SEEDS))
         text = mutate(rng.choice(pools[kind]), rng)
-        start = time.monotonic()
+        start = time.process_time()  # CPU time: a loaded machine must not make an input look slow
         try:
-            read(kind, text)
+            if counts[kind] % 16 == 15:  # one in 16 through the file readers (slower: a file each)
+                read_file(kind, text, rng, scratch)
+            else:
+                read(kind, text)
             if len(pools[kind]) < 200:
                 pools[kind].append(text)  # inputs that read are mutated further
         except HyojoError:
@@ -90,10 +116,11 @@ def main(seconds, crash_dir):
                 f.write(text)
             print("fuzz: text_readers: %s reader raised %s: %s (input kept as %s)"
                   % (kind, type(error).__name__, error, path))
-        if time.monotonic() - start > 1.0:
+        if time.process_time() - start > 1.0:
             failures += 1
-            print("fuzz: text_readers: %s reader took %.1f s on one input" % (kind, time.monotonic() - start))
+            print("fuzz: text_readers: %s reader took %.1f s of CPU on one input" % (kind, time.process_time() - start))
         counts[kind] += 1
+    shutil.rmtree(scratch, ignore_errors=True)
     total = sum(counts.values())
     print("fuzz: text_readers: %d executions in %g s (%s), %d failures"
           % (total, seconds, ", ".join("%s %d" % kv for kv in counts.items()), failures))
