@@ -88,7 +88,7 @@ bench-reading: deps
 bench-align: build
 	$(PYTHON) bench/bench_align.py --write-docs
 
-# Peak memory of registering one scan at ~80k, ~320k and ~1.2M points, each in a fresh process.
+# Peak memory of registering one scan at ~75k, ~290k and ~1.15M points, each in a fresh process.
 bench-scan-memory: build
 	$(PYTHON) bench/bench_scan_memory.py --write-docs
 

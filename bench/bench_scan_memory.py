@@ -1,5 +1,5 @@
-"""Peak memory of registering one scan: a simulated range scan of the face pack (~80k points),
-subdivided to ~320k and ~1.3M points, each registered in a fresh process whose peak resident set
+"""Peak memory of registering one scan: a simulated range scan of the face pack (~75k points),
+subdivided to ~290k and ~1.15M points, each registered in a fresh process whose peak resident set
 (VmHWM) is read after the registration. Prints the peak, the growth over the process's size before
 registering, and bytes per scan point; --write-docs puts the table in docs/benchmarks.md.
 `--subdivisions 0 1 --json` (the test's use) measures only those sizes and prints JSON."""

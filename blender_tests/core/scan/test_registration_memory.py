@@ -1,5 +1,5 @@
 """Registration's memory grows at most linearly with the scan's points, and a 1-million-point scan
-stays within 2 GiB by that line (make bench-scan-memory measures 1.2 million points directly):
+stays within 2 GiB by that line (make bench-scan-memory measures 1.15 million points directly):
 bench/bench_scan_memory.py registers the sample scan and its subdivision in fresh processes."""
 import json
 import os
