@@ -5,9 +5,9 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-point-clouds clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-point-clouds bench-scan-memory clean
 .PHONY: bench-auto-landmarks
-.PHONY: fuzz test-sanitize
+.PHONY: fuzz test-sanitize test-tsan
 
 all: build
 
@@ -94,6 +94,10 @@ bench-align: build
 bench-point-clouds: build
 	$(PYTHON) bench/bench_point_clouds.py --write-docs
 
+# Peak memory of registering one scan at ~75k, ~290k and ~1.15M points, each in a fresh process.
+bench-scan-memory: build
+	$(PYTHON) bench/bench_scan_memory.py --write-docs
+
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs
 	$(PYTHON) bench/bench_prior_span.py --write-docs
@@ -117,5 +121,9 @@ fuzz: deps
 test-sanitize: deps
 	bin/test-sanitize
 
+# The core's C++ tests of registration and face fit (OpenMP) under clang's ThreadSanitizer.
+test-tsan: deps
+	bin/test-tsan
+
 clean:
-	rm -rf $(BUILD) build-fuzz build-sanitize addon/hyojo/_native*.so
+	rm -rf $(BUILD) build-fuzz build-sanitize build-tsan addon/hyojo/_native*.so
