@@ -156,8 +156,9 @@ def test_remove_utterances_takes_exactly_the_overlapping_hyojo_strips(keyed_face
     assert len(names) == 196 and {"h050", "h051", "h052", "h053"}.isdisjoint(names)
     assert "h049" in names and "h054" in names
     assert [s.name for s in artist_track.strips] == ["artist"]
-    assert speech_keys.remove_utterances(key, 0, 9999) == 0
-    assert speech_keys.remove_utterances(key, 0, 10**6) == 196 and [s.name for s in artist_track.strips] == ["artist"]
+    # (the module's earlier tests left their own utterances before frame 9,000)
+    assert speech_keys.remove_utterances(key, 9000, 9999) == 0
+    assert speech_keys.remove_utterances(key, 9000, 10**6) == 196 and [s.name for s in artist_track.strips] == ["artist"]
     ad.nla_tracks.remove(hyojo_track)
     ad.nla_tracks.remove(artist_track)
 
