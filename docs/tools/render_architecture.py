@@ -23,11 +23,11 @@ STAGES = [
     ("model", "PCA + SVM transfer\nvectors (.hyojo)", "core/model/", "native/.../model/",
      "evaluation/strength_curves.png", None, None),
     ("shapes", "a new face's\nexpressions", "core/model/, core/fit/", "native/.../model/, fit/",
-     "expressions.png", (20, 380), (0, 600)),
+     "expressions.png", (0, 400), (400, 800)),
     ("shape keys", "sliders on the\nartist's mesh", "api/, blender/, editor/", "-",
      "addon_sidebar.png", (812, 1092), (1100, 1290)),
     ("clip", "words keyed on the\ntimeline, rendered", "core/speech/, blender/", "-",
-     "demo_contact_sheet.png", (0, 300), (0, 600)),
+     "demo_contact_sheet.png", (0, 240), (0, 640)),
 ]
 
 
