@@ -93,7 +93,7 @@ def test_zip_works_in_a_blender_that_cannot_see_the_system_libraries(tmp_path):
     assert result["system_copies_loadable"] == [], "the system libraries were not hidden"
     assert result["native_file"].startswith(str(tmp_path / "scripts")), "the zip's module must be the one loaded"
     assert result["keys"] == ["aa", "ih", "ou", "ee", "oh", "relaxed", "happy", "blink"]
-    assert result["keyed_frames"] > 5
+    assert result["keyframes"] >= 2 * 5  # at least into and out of each of the five vowels
     addon_dir = os.path.dirname(result["native_file"])
     for name in HIDDEN:
         loaded = [m for m in result["mapped"] if os.path.basename(m).startswith(name.split(".so")[0] + ".so")]

@@ -38,7 +38,8 @@ try:
     result["keys"] = api.add_expression_shape_keys(obj, model, naming="vrm")
     spoken = api.animate_text(obj, "あいうえお", start_frame=1)
     result["speech_action"] = spoken["action"]
-    result["keyed_frames"] = len(bpy.data.actions[spoken["action"]].fcurves[0].keyframe_points)
+    # Speech is a few editable keys per mouth target, on the channels that move there.
+    result["keyframes"] = sum(len(fc.keyframe_points) for fc in bpy.data.actions[spoken["action"]].fcurves)
     with open("/proc/self/maps") as f:
         result["mapped"] = sorted({line.split()[-1] for line in f if ".so" in line})
 except Exception:  # noqa: BLE001
