@@ -5,7 +5,7 @@ BUILD := build
 DEMO_DIR := out/demo
 SHARED := $(abspath ../shared)
 
-.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-scan-memory clean
+.PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-point-clouds bench-scan-memory clean
 .PHONY: bench-auto-landmarks
 .PHONY: fuzz test-sanitize test-tsan
 
@@ -89,6 +89,10 @@ bench-reading: deps
 # audio (1, 2 and 5 minutes; about 2 minutes in all).
 bench-align: build
 	$(PYTHON) bench/bench_align.py --write-docs
+
+# Point clouds against the same scans as meshes (2 subjects, about 3 minutes on 2 cores).
+bench-point-clouds: build
+	$(PYTHON) bench/bench_point_clouds.py --write-docs
 
 # Peak memory of registering one scan at ~75k, ~290k and ~1.15M points, each in a fresh process.
 bench-scan-memory: build

@@ -47,9 +47,10 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         sys.stderr.write("bench: making a %d-subject database...\n" % args.subjects)
         make_face_db(tmp, args.subjects)
-        t = time.perf_counter()
         db = load_database(tmp)
-        load_seconds = time.perf_counter() - t
+        load_seconds = best_of(lambda: load_database(tmp), 3)
+        mesh_files = [os.path.join(d, f) for d, _, names in os.walk(tmp) for f in names if f.endswith(".obj")]
+        read_seconds = best_of(lambda: [open(f, "rb").read() for f in mesh_files], 3)  # the bytes alone
 
     n, v = len(db.expressions), db.vertex_count
     x = (db.expressions - db.neutrals[db.subject_of]).reshape(n, 3 * v).astype(np.float32)
@@ -90,8 +91,10 @@ def main():
     table = "\n".join(lines)
     extra = ("Matrix: %d x %d (%d subjects x 7 expressions x %d vertices x 3). PCA variances agree with a "
              "float64 SVD to %.1e (relative, first %d components). Whole model build (PCA, 7 RBF transfer "
-             "vectors with cross-validation, classifier): %.2f s; loading the %d OBJ files: %.2f s."
-             % (n, 3 * v, len(db.subjects), v, agree, k, build_seconds, n + len(db.subjects), load_seconds))
+             "vectors with cross-validation, classifier): %.2f s; loading the %d OBJ files: %.2f s (%.1fx reading "
+             "their bytes alone, %.2f s; two threads)."
+             % (n, 3 * v, len(db.subjects), v, agree, k, build_seconds, n + len(db.subjects), load_seconds,
+                load_seconds / read_seconds, read_seconds))
     print("machine: " + machine_line())
     print(table)
     print(extra)

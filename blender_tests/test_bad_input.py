@@ -97,6 +97,31 @@ def manifest(subjects):
     return json.dumps({"subjects": subjects})
 
 
+def point_cloud(count=2000, flat=False, nan_row=None, colour=None, kind="xyz"):
+    """A scanner's XYZ (x y z r g b) or PLY file of `count` points on a face-sized cap (cm), spoiled
+    as asked: all on a plane, NaN in row `nan_row`, `colour` in the first row's red."""
+    import numpy as np
+    z = 1 - 0.6 * (np.arange(count) + 0.5) / count
+    phi = np.pi * (3 - np.sqrt(5)) * np.arange(count)
+    r = np.sqrt(1 - z * z)
+    points = 9 * np.stack([r * np.cos(phi), r * np.sin(phi), 0 * z if flat else z], axis=1)
+    if kind == "ply":
+        header = "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n" \
+                 "end_header\n" % count
+        return header + "".join("%.4f %.4f %.4f\n" % tuple(p) for p in points)
+    rows = ["%.4f %.4f %.4f 200 150 120" % tuple(p) for p in points]
+    if nan_row is not None:
+        rows[nan_row] = "nan nan nan 200 150 120"
+    if colour is not None:
+        rows[0] = rows[0].replace(" 200 ", " %s " % colour, 1)
+    return "\n".join(rows) + "\n"
+
+
+# A template and landmarks the point-cloud rows register onto (the fixture database's first neutral).
+ONTO = "--template {db}/s000/neutral.obj --template-landmarks {db}/s000/neutral.landmarks.json " \
+       "--landmarks {db}/s000/neutral.landmarks.json"
+
+
 # One row: what the input is, the command (placeholders: {model} {face} {db} {tmp} and the files
 # it writes by name), the message it must give (a part of the line), the exit code, the files.
 class Row:
@@ -313,6 +338,19 @@ ROWS = [
         files={"latin.txt": b"\xe9t\xe9\n"}),
     Row("a rate so slow the clip passes Blender's last frame", "hyojo.core.speech.timing.plan_timing(あ, rate=1e-6)",
         "end within Blender's frame 1048574"),
+    # -- point clouds as scans (exit 1) --
+    Row("a point cloud of 500 points", "hyojo register " + ONTO + " --scan {few.xyz} --out {tmp}/r.obj",
+        "the scan is a point cloud of 500 points; registration needs at least 1000",
+        files={"few.xyz": point_cloud(500)}),
+    Row("a PLY point cloud of 10 points", "hyojo register " + ONTO + " --scan {few.ply} --out {tmp}/r.obj",
+        "the scan is a point cloud of 10 points", files={"few.ply": point_cloud(10, kind="ply")}),
+    Row("a point cloud all on a plane", "hyojo register " + ONTO + " --scan {flat.xyz} --out {tmp}/r.obj",
+        "all points lie on a plane", files={"flat.xyz": point_cloud(flat=True)}),
+    Row("a point cloud with a NaN row", "hyojo register " + ONTO + " --scan {nan.xyz} --out {tmp}/r.obj",
+        "nan.xyz: line 7: a coordinate is NaN or infinite; fix or remove the row",
+        files={"nan.xyz": point_cloud(nan_row=6)}),
+    Row("a point cloud colour of 300", "hyojo register " + ONTO + " --scan {red.xyz} --out {tmp}/r.obj",
+        "red.xyz: line 1: colour 300 is out of range (use 0-255 or 0-1)", files={"red.xyz": point_cloud(colour=300)}),
 ]
 
 

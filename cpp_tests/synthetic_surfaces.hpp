@@ -86,4 +86,18 @@ inline Eigen::Vector3d front_bump(const Eigen::Vector3d& p) {
   return p.normalized() * 0.8 * std::exp(-(p - Eigen::Vector3d(0, 0, 11)).squaredNorm() / 30.0);
 }
 
+// `n` points evenly spread (a Fibonacci spiral) over the cap of a sphere of `radius` about the
+// origin that faces +z, out to `cap_deg` from the pole: a scanner's view of a rounded surface.
+inline Mesh sphere_cap_cloud(int n, double radius, double cap_deg = 70) {
+  Mesh m;
+  m.vertices.resize(n, 3);
+  const double lowest = std::cos(cap_deg * M_PI / 180.0), golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (1.0 - lowest) * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), phi = golden * i;
+    m.vertices.row(i) << static_cast<float>(radius * r * std::cos(phi)), static_cast<float>(radius * r * std::sin(phi)),
+        static_cast<float>(radius * z);
+  }
+  return m;
+}
+
 }  // namespace hyojo::test_data

@@ -443,7 +443,7 @@ def make_parser():
     rg.add_argument("--template", help="template mesh (default: the face pack's, with its shape prior and, with "
                                        "--neutral-scan, its expression blendshapes)")
     rg.add_argument("--template-landmarks", help="the template's landmarks (with --template)")
-    rg.add_argument("--scan", required=True, help="OBJ/PLY scan (triangulated)")
+    rg.add_argument("--scan", required=True, help="OBJ/PLY mesh or point cloud (PLY without faces, XYZ text: x y z [r g b])")
     rg.add_argument("--landmarks", help="its landmarks (default: SCAN.landmarks.json)")
     rg.add_argument("--out", required=True)
     rg.add_argument("--frame", choices=("scan", "normalized"), default="scan",

@@ -88,3 +88,27 @@ TEST(TriangleSurface, ClosestFacingSkipsTrianglesThatFaceAway) {
   // Nothing faces sideways: it falls back to the closest of all.
   EXPECT_NEAR(s.closest_facing(q, {1, 0, 0}, 0.5, 8).point.z(), 0.0, 1e-9);
 }
+
+TEST(TriangleSurface, APointCloudIsItsPointsTangentPlanes) {
+  Mesh cloud = grid(20);
+  cloud.face_offsets = {0};
+  cloud.face_indices.clear();
+  const RowMatrixXd V = cloud.vertices.cast<double>();
+  const TriangleSurface s(V, cloud, "cloud");
+  ASSERT_TRUE(s.is_point_cloud());
+  const TriangleSurface::Hit in = s.closest({5.3, 5.6, 2.0});
+  EXPECT_TRUE(in.has_plane());
+  EXPECT_EQ(in.triangle, -1);
+  EXPECT_TRUE(in.point.isApprox(Eigen::Vector3d(5.3, 5.6, 0.0), 1e-6)) << in.point.transpose();  // its foot
+  EXPECT_NEAR(in.normal.z(), 1.0, 1e-9);  // toward the viewpoint on +z
+  EXPECT_FALSE(in.border);
+  EXPECT_TRUE(s.closest({26.0, 5.0, 0.5}).border);  // beyond the last column
+  // A mesh stays a mesh; two points are too few to fit a plane and stay bare points.
+  EXPECT_FALSE(TriangleSurface(V, grid(20), "grid").is_point_cloud());
+  Mesh pair;
+  pair.vertices = cloud.vertices.topRows(2);
+  const RowMatrixXd P = pair.vertices.cast<double>();
+  const TriangleSurface bare(P, pair, "pair");
+  EXPECT_FALSE(bare.is_point_cloud());
+  EXPECT_FALSE(bare.closest({0.2, 0.0, 1.0}).has_plane());
+}

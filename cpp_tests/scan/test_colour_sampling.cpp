@@ -15,17 +15,15 @@ TEST(ColourSampling, InterpolatesOnTheTriangleAndFallsBackToTheNearestVertex) {
   scan.colors << 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.5f, 0.5f, 0.5f;
   scan.face_indices = {0, 1, 2};
   scan.face_offsets = {0, 3};
-  const RowMatrixXd V = scan.vertices.cast<double>();
   Eigen::MatrixX3d bary(2, 3);
   bary << 0.2, 0.3, 0.5, 1, 0, 0;
-  RowMatrixXd closest(2, 3);
-  closest << 0.3, 0.5, 0, 4.9, 5.2, 5;
-  const RowMatrixX3f c = sample_colours(scan, V, {0, -1}, bary, closest);
+  const RowMatrixX3f c = sample_colours(scan, {0, -1}, bary, {1, 3});
   EXPECT_NEAR(c(0, 0), 0.2f, 1e-6f);
   EXPECT_NEAR(c(0, 1), 0.3f, 1e-6f);
   EXPECT_NEAR(c(0, 2), 0.5f, 1e-6f);
   EXPECT_EQ(c.row(1), scan.colors.row(3));  // no triangle: the colour of vertex 3, the nearest
   Mesh grey = scan;
   grey.colors.resize(0, 3);
-  EXPECT_THROW(sample_colours(grey, V, {0, -1}, bary, closest), Error);
+  EXPECT_THROW(sample_colours(grey, {0, -1}, bary, {1, 3}), Error);
+  EXPECT_THROW(sample_colours(scan, {0, -1}, bary, {1, 4}), Error);  // no vertex 4
 }

@@ -27,3 +27,28 @@ def test_import_database_and_save_moved_landmarks(scene, mesh_db_dir, tmp_path):
     assert units == "cm"
     assert abs(saved["lm30"][2] - original["lm30"][2] - 0.5) < 1e-4
     assert abs(saved["glabella"][0] - original["glabella"][0]) < 1e-4
+
+
+def test_point_cloud_scans_are_listed_and_imported_like_meshes(scene, scan_db_dir, tmp_path):
+    """A raw-scan database whose scans are point clouds (a PLY without faces, XYZ text): the table
+    shows them as present, and importing gives objects of their points."""
+    import json
+    import shutil
+    from point_clouds import as_point_cloud
+    db = tmp_path / "db"
+    shutil.copytree(scan_db_dir, db)
+    manifest = json.loads((db / "manifest.json").read_text())
+    files = manifest["subjects"][0]["files"]
+    for expression, kind in (("a", "ply"), ("u", "xyz")):
+        cloud = as_point_cloud(db / files[expression], db / "s000" / ("%s_cloud" % expression), kind)
+        files[expression] = os.path.relpath(cloud, db)
+    (db / "manifest.json").write_text(json.dumps(manifest))
+    scene.hyojo.database_dir = str(db)
+    assert bpy.ops.hyojo.scan_database() == {"FINISHED"}
+    rows = scene.hyojo.database_rows
+    assert len(rows) == 1 and rows[0].present == rows[0].present[0] * 8  # all eight, clouds too
+    assert bpy.ops.hyojo.import_database(subject="s000") == {"FINISHED"}
+    for expression in ("a", "u"):
+        obj = bpy.data.objects["s000_" + expression]
+        assert len(obj.data.polygons) == 0 and len(obj.data.vertices) > 1000
+        assert any("hyojo_landmark" in c for c in obj.children)

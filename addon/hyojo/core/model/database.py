@@ -18,7 +18,7 @@ from ..errors import HyojoError, native_call
 from ..expressions import ALL_EXPRESSIONS, LEARNT_EXPRESSIONS
 from ..meshio import Mesh, read_mesh
 
-MESH_EXTENSIONS = (".obj", ".ply")
+MESH_EXTENSIONS = (".obj", ".ply", ".xyz")  # .xyz: a point cloud (raw scans only)
 
 
 @dataclass
@@ -82,7 +82,7 @@ def write_landmarks_json(path, points, units=None):
 
 
 def landmarks_file_for(mesh_path):
-    """FILE.landmarks.json beside FILE.obj|ply, or None."""
+    """FILE.landmarks.json beside FILE.obj|ply|xyz, or None."""
     candidate = os.path.splitext(mesh_path)[0] + ".landmarks.json"
     return candidate if os.path.exists(candidate) else None
 

@@ -67,8 +67,6 @@ def register_files(template, template_landmarks, scan_path, landmarks_path=None,
     if not landmarks_path:
         raise HyojoError("%s: no landmarks file (expected %s)" % (scan_path, os.path.splitext(os.fspath(scan_path))[0]
                                                                   + ".landmarks.json"))
-    if scan.face_count == 0:
-        raise HyojoError("%s: a point cloud; registration needs a triangulated scan (mesh faces)" % scan_path)
     names, points, units = read_landmarks(landmarks_path)
     tnames, tpoints, tunits = template_landmarks
     if shape_prior is not None and "initial_vertices" not in options:

@@ -17,7 +17,8 @@ struct Mesh {
   int face_count() const { return static_cast<int>(face_offsets.size()) - 1; }
 };
 
-// Reads OBJ or PLY (ASCII or binary), keeping the file's vertex order and colours.
+// Reads OBJ or PLY (ASCII or binary), keeping the file's vertex order and colours, or an XYZ
+// point cloud (point_cloud_io.hpp); a file without faces is a point cloud.
 // Throws hyojo::Error naming the file when it is missing, empty, unreadable or holds NaN/inf.
 Mesh read_mesh(const std::string& path);
 

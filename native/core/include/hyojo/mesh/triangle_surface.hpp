@@ -1,5 +1,6 @@
 // A triangle surface as a closest-point oracle (k-d tree of its vertices, then the triangles
-// around the nearest ones), with the fan triangulation and vertex normals it is built from.
+// around the nearest ones), with the fan triangulation and vertex normals it is built from; a
+// point cloud (no faces) is one too, through the tangent planes of its points.
 #pragma once
 #include <nanoflann.hpp>
 
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/point_normals.hpp"
 #include "hyojo/types.hpp"
 
 namespace hyojo {
@@ -38,6 +40,10 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 // Closest points on a mesh through its vertices: the candidates for a query are the triangles
 // around its nearest vertices, which holds for the fine, even meshes (scans, face templates) it
 // is used on. The vertices are held by reference and must outlive the surface.
+// Without faces (a point cloud) each point stands for the small plane through it fitted to its
+// neighbours (point_normals.hpp), its normal turned toward a viewpoint far out on +z, the side a
+// face looks to in registration's work frame (set by the landmarks: pupils on x, up on y); a
+// query's closest point is its foot on the nearest point's plane.
 class TriangleSurface {
  public:
   TriangleSurface(const Eigen::Ref<const RowMatrixXd>& V, const Mesh& topology, const std::string& what);
@@ -49,7 +55,10 @@ class TriangleSurface {
   struct Hit {
     Eigen::Vector3d point, normal = Eigen::Vector3d::Zero(), bary{1, 0, 0};
     int triangle = -1, vertex = -1;
-    bool border = false;  // the point lies on an edge of the mesh's border
+    bool border = false;  // the point lies on an edge of the mesh's border (or off a cloud's)
+    // Whether the hit has a surface normal for point-to-plane terms: a triangle, or a point of a
+    // cloud with its fitted plane (a bare vertex has none).
+    bool has_plane() const { return triangle >= 0 || !normal.isZero(); }
   };
   // The closest point on the triangles around the nearest vertex (that vertex itself when it is
   // on no triangle). `normal` is the hit triangle's, turned so most of the surface faces +z,
@@ -62,6 +71,11 @@ class TriangleSurface {
   Hit closest_facing(const Eigen::Vector3d& q, const Eigen::Vector3d& facing, double min_cosine,
                      int neighbours) const;
   static constexpr int kMaxNeighbours = 32;  // more are not looked at
+  // Neighbours of a cloud point's plane fit: 12 is the usual choice, enough to average out
+  // range noise while the patch stays small against the face's curvature.
+  static constexpr int kCloudNeighbours = 12;
+  bool is_point_cloud() const { return cloud_ != nullptr; }
+  const PointNormals* point_normals() const { return cloud_.get(); }
 
  private:
   Hit closest_around(const Eigen::Vector3d& q, const std::uint32_t* nearest, size_t found,
@@ -76,6 +90,7 @@ class TriangleSurface {
   RowMatrixXd wound_normals_;  // as the triangles are wound
   double orientation_ = 1.0;   // -1 when the surface is clearly wound backwards (faces -z)
   std::unique_ptr<KdTree> tree_;
+  std::unique_ptr<PointNormals> cloud_;  // a point cloud's fitted planes; null for a mesh
 };
 
 }  // namespace hyojo

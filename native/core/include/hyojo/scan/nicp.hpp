@@ -41,6 +41,7 @@ struct NicpResult {
   RowMatrixXd vertices;        // deformed template
   RowMatrixXd closest;         // last closest scan point per vertex
   std::vector<int> triangle;   // scan triangle of that point (-1: a vertex of a point cloud)
+  std::vector<int> vertex;     // the scan vertex nearest to the template vertex
   Eigen::MatrixX3d barycentric;
   std::vector<std::uint8_t> matched;
   RowMatrixXd anchors;         // where the anchors ended, one row each

@@ -1,5 +1,6 @@
-// Mesh and point-cloud IO. Reading goes through OpenMesh's OBJ/PLY parsers into flat arrays;
-// writing is a plain serializer, since OpenMesh's OBJ writer drops vertex colours.
+// Mesh and point-cloud IO. PLY goes through OpenMesh's parser into flat arrays, OBJ through
+// obj_reader, XYZ through point_cloud_io; writing is a plain serializer, since OpenMesh's OBJ
+// writer drops vertex colours.
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
@@ -11,13 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <sstream>
 #include <vector>
 
 #include "hyojo/atomic_file.hpp"
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/obj_reader.hpp"
 #include "hyojo/mesh/ply_header.hpp"
+#include "hyojo/mesh/point_cloud_io.hpp"
 
 namespace hyojo {
 namespace {
@@ -118,61 +120,6 @@ void silence_openmesh() {
   (void)done;
 }
 
-// OpenMesh's OBJ parser silently skips a "v" line it cannot read (e.g. "v nan 0 0"), which would
-// shift every later vertex, and an "f" line it cannot read; counting the lines catches both. Face
-// corners are checked here, before OpenMesh sees the file: a face with no readable corner
-// ("f /3 a") fails an assertion inside OpenMesh's reader and aborts the process (Blender too).
-struct ObjLineCounts {
-  long vertices = 0, faces = 0;
-};
-
-// A face corner "v", "v/vt", "v//vn" or "v/vt/vn": the vertex number, 0 when it is not one.
-long long corner_vertex(const std::string& token) {
-  size_t i = 0;
-  const bool negative = i < token.size() && token[i] == '-';
-  if (negative) ++i;
-  if (i >= token.size() || !std::isdigit(static_cast<unsigned char>(token[i]))) return 0;
-  long long value = 0;
-  for (; i < token.size() && std::isdigit(static_cast<unsigned char>(token[i])); ++i)
-    value = std::min<long long>(value * 10 + (token[i] - '0'), 1LL << 40);
-  if (i < token.size() && token[i] != '/') return 0;
-  return negative ? -value : value;
-}
-
-ObjLineCounts count_obj_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  ObjLineCounts counts;
-  std::string line;
-  long long number = 0, highest = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
-    if (line[0] == 'v') {
-      ++counts.vertices;
-    } else if (line[0] == 'f') {
-      ++counts.faces;
-      std::istringstream corners(line.substr(2));
-      std::string token;
-      int count = 0;
-      while (corners >> token) {
-        const long long v = corner_vertex(token);
-        if (v == 0 || (v < 0 && -v > counts.vertices))
-          throw Error(path + ": line " + std::to_string(number) + ": face corner '" + token +
-                      "' is not a vertex number (OBJ counts vertices from 1)");
-        highest = std::max(highest, v);
-        ++count;
-      }
-      if (count < 3)
-        throw Error(path + ": line " + std::to_string(number) + ": a face needs at least 3 corners, this has " +
-                    std::to_string(count));
-    }
-  }
-  if (highest > counts.vertices)
-    throw Error(path + ": a face uses vertex " + std::to_string(highest) + " but the file has " +
-                std::to_string(counts.vertices) + " vertices");
-  return counts;
-}
-
 // Lines holding anything but white space from `offset` on.
 long long count_text_lines(std::ifstream& in, uint64_t offset) {
   in.clear();
@@ -231,16 +178,15 @@ void check_finite(const Eigen::Ref<const RowMatrixX3f>& vertices, const std::str
 Mesh read_mesh(const std::string& path) {
   silence_openmesh();
   const std::string ext = lower_extension(path);
-  if (ext != ".obj" && ext != ".ply")
-    throw Error(path + ": unsupported file type '" + ext + "' (use .obj or .ply)");
+  if (ext != ".obj" && ext != ".ply" && ext != ".xyz")
+    throw Error(path + ": unsupported file type '" + ext + "' (use .obj, .ply or .xyz)");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": file not found");
   const uint64_t size = std::filesystem::file_size(path, ec);
   if (ec || size == 0) throw Error(path + ": file is empty");
-  PlyHeader ply;
-  ObjLineCounts obj_lines;
-  if (ext == ".ply") ply = check_ply_file(path, size);
-  else obj_lines = count_obj_lines(path);
+  if (ext == ".xyz") return read_xyz(path);
+  if (ext == ".obj") return read_obj(path);
+  const PlyHeader ply = check_ply_file(path, size);
 
   FlatImporter importer;
   OM::IO::Options options = OM::IO::Options::VertexColor;
@@ -254,22 +200,13 @@ Mesh read_mesh(const std::string& path) {
   }
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");
-  if (ext == ".obj") {
-    const ObjLineCounts& lines = obj_lines;
-    if (lines.vertices != n)
-      throw Error(path + ": " + std::to_string(lines.vertices) + " vertex lines but only " + std::to_string(n) +
-                  " could be read: a coordinate is NaN, infinite or not a number");
-    check_count(static_cast<long long>(importer.n_faces()), lines.faces, "face lines", path);
-  } else {
-    check_count(n, ply.vertices, "vertices", path);
-    check_count(static_cast<long long>(importer.n_faces()), ply.faces, "faces", path);
-  }
+  check_count(n, ply.vertices, "vertices", path);
+  check_count(static_cast<long long>(importer.n_faces()), ply.faces, "faces", path);
 
   Mesh mesh;
   mesh.vertices = Eigen::Map<const RowMatrixX3f>(importer.points.data(), n, 3);
   check_finite(mesh.vertices, path);
-  // OpenMesh's OBJ parser leaves colours of vertices no face uses unset, so colours
-  // are kept only when every vertex has one.
+  // Colours are kept only when every vertex has one.
   bool all_colored = options.check(OM::IO::Options::VertexColor);
   for (char c : importer.has_color) all_colored = all_colored && c;
   if (all_colored) mesh.colors = Eigen::Map<const RowMatrixX3f>(importer.colors.data(), n, 3);

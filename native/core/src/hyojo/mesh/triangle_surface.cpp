@@ -125,6 +125,13 @@ TriangleSurface::TriangleSurface(const Eigen::Ref<const RowMatrixXd>& V, const M
   if (total.z() < -0.1 * abs_z) orientation_ = -1.0;  // clearly backward-wound
   tree_ = std::make_unique<KdTree>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree_->buildIndex();
+  if (tris_.empty() && V.rows() >= kCloudNeighbours) {
+    // Far enough out that the whole cloud is seen from in front, the way a scanner sees a face.
+    const Eigen::RowVector3d low = V.colwise().minCoeff(), high = V.colwise().maxCoeff();
+    const Eigen::Vector3d viewpoint =
+        (0.5 * (low + high)).transpose() + Eigen::Vector3d(0, 0, 5 * std::max(1e-12, (high - low).norm()));
+    cloud_ = std::make_unique<PointNormals>(estimate_point_normals(V, viewpoint, kCloudNeighbours));
+  }
 }
 
 TriangleSurface::Hit TriangleSurface::closest(const Eigen::Vector3d& q) const {
@@ -135,7 +142,16 @@ TriangleSurface::Hit TriangleSurface::closest(const Eigen::Vector3d& q) const {
   Hit h = closest_around(q, &idx, 1, nullptr, 0.0);
   h.vertex = static_cast<int>(idx);
   if (h.triangle < 0) {
-    h.point = V_.row(idx).transpose();  // on no triangle: the vertex itself
+    const Eigen::Vector3d at = V_.row(idx).transpose();
+    if (!cloud_) {
+      h.point = at;  // on no triangle: the vertex itself
+      return h;
+    }
+    h.normal = cloud_->normals.row(idx).transpose();
+    h.point = q - (q - at).dot(h.normal) * h.normal;
+    // Inside the cloud a foot lies within about half a spacing of its nearest point (a quarter of
+    // the reach of 12 neighbours); past half the reach it is beyond the edge or across a hole.
+    h.border = (h.point - at).norm() > 0.5 * cloud_->reach[idx];
     return h;
   }
   h.normal = orientation_ * wound_normals_.row(h.triangle).transpose();

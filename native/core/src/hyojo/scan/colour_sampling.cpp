@@ -6,9 +6,10 @@
 
 namespace hyojo::registration {
 
-RowMatrixX3f sample_colours(const Mesh& scan, const RowMatrixXd& scan_vertices, const std::vector<int>& triangle,
-                            const Eigen::MatrixX3d& barycentric, const RowMatrixXd& closest) {
+RowMatrixX3f sample_colours(const Mesh& scan, const std::vector<int>& triangle, const Eigen::MatrixX3d& barycentric,
+                            const std::vector<int>& nearest) {
   if (scan.colors.rows() != scan.vertex_count()) throw Error("scan: colors must have one row per vertex");
+  if (nearest.size() != triangle.size()) throw Error("colour sampling: one nearest vertex per template vertex is needed");
   const int n = static_cast<int>(triangle.size());
   const auto tris = triangles_of(scan, scan.vertex_count(), "scan");
   RowMatrixX3f colours(n, 3);
@@ -21,9 +22,9 @@ RowMatrixX3f sample_colours(const Mesh& scan, const RowMatrixXd& scan_vertices, 
                                    barycentric(i, 2) * scan.colors.row(t[2]).cast<double>();
       colours.row(i) = c.cast<float>();
     } else {
-      Eigen::Index best = 0;
-      (scan_vertices.rowwise() - closest.row(i)).rowwise().squaredNorm().minCoeff(&best);
-      colours.row(i) = scan.colors.row(best);
+      if (nearest[i] < 0 || nearest[i] >= scan.vertex_count())
+        throw Error("colour sampling: nearest scan vertex " + std::to_string(nearest[i]) + " is out of range");
+      colours.row(i) = scan.colors.row(nearest[i]);
     }
   }
   return colours;

@@ -84,6 +84,7 @@ class NonrigidIcp {
     for (int i = 0; i < n_; ++i) X_.block<3, 3>(4 * i, 0).setIdentity();
     r_.closest.resize(n_, 3);
     r_.triangle.assign(n_, -1);
+    r_.vertex.assign(n_, -1);
     r_.barycentric.setZero(n_, 3);
     r_.matched.assign(n_, 0);
     w_.assign(n_, 0.0);
@@ -153,11 +154,12 @@ class NonrigidIcp {
       const TriangleSurface::Hit h = scan_.closest(p);
       r_.closest.row(i) = h.point.transpose();
       r_.triangle[i] = h.triangle;
+      r_.vertex[i] = h.vertex;
       normal_at_[i] = h.normal.transpose();
       r_.barycentric.row(i) = h.bary.transpose();
       bool ok = i < data_n_ && (h.point - p).norm() <= max_dist;
       if (ok && o_.reject_boundary && h.border) ok = false;
-      if (ok && h.triangle >= 0 && flip * N.row(i).dot(h.normal.transpose()) < cos_max_) ok = false;
+      if (ok && h.has_plane() && flip * N.row(i).dot(h.normal.transpose()) < cos_max_) ok = false;
       r_.matched[i] = ok ? 1 : 0;
     }
   }
@@ -166,7 +168,7 @@ class NonrigidIcp {
     for (int i = 0; i < n_; ++i) {
       if (!r_.matched[i]) {
         target_.row(i) = P.row(i);
-      } else if (o_.point_to_plane && r_.triangle[i] >= 0) {
+      } else if (o_.point_to_plane && (r_.triangle[i] >= 0 || !normal_at_[i].isZero())) {
         // Only the normal offset pulls: the tangential position is left to the stiffness and
         // the landmarks, so vertices do not slide along the surface towards closest points.
         const Eigen::RowVector3d nq = normal_at_[i];

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "hyojo/error.hpp"
+#include "hyojo/mesh/point_cloud_io.hpp"
 #include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/scan/colour_sampling.hpp"
 #include "hyojo/scan/frame.hpp"
@@ -57,6 +58,7 @@ void check_inputs(const Mesh& tmesh, const Landmarks& tlm, const Mesh& smesh, co
   if (smesh.vertex_count() == 0) throw Error("scan: no vertices");
   if (smesh.colors.rows() != 0 && smesh.colors.rows() != smesh.vertex_count())
     throw Error("scan: colors must have one row per vertex");
+  if (smesh.face_count() <= 0) check_point_cloud(smesh, "the scan");
   if (opt.initial_vertices.rows() != 0) {
     if (opt.initial_vertices.rows() != tmesh.vertex_count())
       throw Error("initial_vertices: " + std::to_string(opt.initial_vertices.rows()) + " rows but the template has " +
@@ -229,7 +231,7 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   const NicpResult nr = nonrigid_icp(warped.vertices, tmesh, s.scan_vertices, smesh, icp_anchors(s, warped, moved),
                                      opt.nicp, kMmPerWorkUnit, opt.data_vertex_count, sub);
   if (smesh.colors.rows() == smesh.vertex_count())
-    res.colors = sample_colours(smesh, s.scan_vertices, nr.triangle, nr.barycentric, nr.closest);
+    res.colors = sample_colours(smesh, nr.triangle, nr.barycentric, nr.vertex);
 
   const RowMatrixXd normalized = nr.vertices / s.frame.work_per_normalized;
   res.vertices_normalized = normalized.cast<float>();

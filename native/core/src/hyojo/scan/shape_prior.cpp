@@ -65,7 +65,7 @@ struct Linearisation {
   double to_cm;
 };
 
-// Point-to-plane rows of the scan's closest points (point-to-point on a point cloud).
+// Point-to-plane rows of the scan's closest points (point-to-point where a hit has no plane).
 PriorEquations data_equations(const ShapePrior& prior, const Linearisation& at, const RowMatrixXd& N,
                               const TriangleSurface& scan, int data_n, double max_d, double cos_max) {
   const int P = 6 + static_cast<int>(prior.modes.rows());
@@ -80,7 +80,7 @@ PriorEquations data_equations(const ShapePrior& prior, const Linearisation& at, 
         const Eigen::Vector3d a = (x - at.centre.transpose()) * to_cm;
         const Eigen::Matrix<double, 3, Eigen::Dynamic> RB = at.R * mode_block(prior.modes, i) * to_cm;
         Eigen::VectorXd& J = part.J;
-        if (h.triangle >= 0) {
+        if (h.has_plane()) {
           if (flip * N.row(i).dot(h.normal.transpose()) < cos_max) return;
           J << a.cross(h.normal), h.normal, RB.transpose() * h.normal;
           const double r = h.normal.dot(h.point - x) * to_cm;

@@ -41,7 +41,7 @@ PoseEquations rigid_equations(const RowMatrixXd& Q, const std::vector<Eigen::Vec
       [&](int i, PoseEquations& part) {
         const Eigen::Vector3d p = Q.row(i).transpose();
         const TriangleSurface::Hit h = scan.closest(p);
-        if (h.triangle < 0 || h.border) return;
+        if (!h.has_plane() || h.border) return;
         if (flip * N.row(i).dot(h.normal.transpose()) < 0.5) return;
         const double r = h.normal.dot(p - h.point);
         if (std::abs(r) >= cut) return;
@@ -88,7 +88,7 @@ std::vector<double> surface_change_near(const RowMatrixXd& X, const TriangleSurf
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = X.row(i).transpose();
     const TriangleSurface::Hit h = scan.closest(p);
-    if (h.triangle >= 0 && !h.border) distance[i] = std::abs(h.normal.dot(p - h.point));
+    if (h.has_plane() && !h.border) distance[i] = std::abs(h.normal.dot(p - h.point));
   }
   std::vector<double> out;
   for (int a : anchors) {
