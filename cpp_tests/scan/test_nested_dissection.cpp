@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "hyojo/error.hpp"
@@ -113,4 +114,21 @@ TEST(NestedDissection, ASizeThatIsNoMultipleOfTheBlockThrows) {
   A.setIdentity();
   EXPECT_THROW(block_nested_dissection(A, 4), Error);
   EXPECT_THROW(block_nested_dissection(SpMat(8, 4), 4), Error);
+}
+
+// Two scans register at a time (register_database's jobs): METIS keeps its random generator in
+// globals, so orderings computed at the same time must still be the ones computed alone, or the
+// same scan registers differently with one job and with two.
+TEST(NestedDissection, OrdersComputedAtTheSameTimeAreTheOnesComputedAlone) {
+  const SpMat A = nicp_like_matrix(60);
+  const std::vector<int> alone = block_nested_dissection(A, 4);
+  constexpr int kThreads = 4, kRounds = 8;
+  std::vector<int> different(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int r = 0; r < kRounds; ++r) different[t] += block_nested_dissection(A, 4) != alone;
+    });
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(different[t], 0) << "thread " << t;
 }

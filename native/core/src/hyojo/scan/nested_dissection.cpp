@@ -4,12 +4,24 @@
 #include <metis.h>
 
 #include <algorithm>
+#include <mutex>
 #include <numeric>
 #include <string>
 
 #include "hyojo/error.hpp"
 
 namespace hyojo::registration {
+namespace {
+
+// METIS draws its random matchings from one generator in global variables (GKlib's), reseeded at
+// every call: two orderings at the same time interleave it and come out different, and so would
+// two scans registered at the same time. One ordering at a time; it is a small part of a solve.
+std::mutex& metis_lock() {
+  static std::mutex lock;
+  return lock;
+}
+
+}  // namespace
 
 std::vector<int> block_nested_dissection(const Eigen::SparseMatrix<double>& A, int block) {
   if (block < 1 || A.rows() != A.cols() || A.cols() % block != 0)
@@ -43,7 +55,12 @@ std::vector<int> block_nested_dissection(const Eigen::SparseMatrix<double>& A, i
   METIS_SetDefaultOptions(options);  // METIS's fixed default seed: the same order every run
   idx_t n = nodes;
   std::vector<idx_t> perm(static_cast<size_t>(nodes)), iperm(static_cast<size_t>(nodes));
-  if (METIS_NodeND(&n, xadj.data(), adjncy.data(), nullptr, options, perm.data(), iperm.data()) != METIS_OK)
+  int status;
+  {
+    const std::lock_guard<std::mutex> guard(metis_lock());
+    status = METIS_NodeND(&n, xadj.data(), adjncy.data(), nullptr, options, perm.data(), iperm.data());
+  }
+  if (status != METIS_OK)
     throw Error("nested dissection: METIS could not order the " + std::to_string(nodes) + "-block graph");
   for (idx_t k = 0; k < nodes; ++k)  // perm[k]: the block placed k-th
     for (int b = 0; b < block; ++b) order[static_cast<size_t>(block * k + b)] = static_cast<int>(block * perm[k] + b);
