@@ -67,3 +67,20 @@ TEST(NonrigidIcp, NestedDissectionGivesTheSameFitAsAmd) {
   EXPECT_EQ(nd.iterations, amd.iterations);
   EXPECT_LT((nd.vertices - amd.vertices).cwiseAbs().maxCoeff(), 1e-6);
 }
+
+TEST(NonrigidIcp, OnABuiltSurfaceGivesTheSameBitsAsOnTheMesh) {
+  const Mesh tmpl = sphere(24, 48);
+  const Eigen::Vector3d radii(1.3, 0.8, 1.1);
+  const Mesh target = sphere(60, 120, radii);
+  const Eigen::Vector3d src = tmpl.vertices.row(0).transpose().cast<double>();
+  const std::vector<NicpAnchor> anchors{{0, src, src.cwiseProduct(radii)}};
+  NicpOptions o;
+  o.max_normal_angle_deg = 80;
+  o.reject_boundary = false;
+  const RowMatrixXd S = target.vertices.cast<double>();
+  const NicpResult on_mesh = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, S, target, anchors, o, 10.0);
+  const TriangleSurface surface(S, target, "scan");  // what a registration builds once per scan
+  const NicpResult on_surface = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, surface, anchors, o, 10.0);
+  EXPECT_EQ(on_mesh.iterations, on_surface.iterations);
+  EXPECT_TRUE((on_mesh.vertices.array() == on_surface.vertices.array()).all());
+}

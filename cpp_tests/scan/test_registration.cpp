@@ -108,6 +108,24 @@ TEST(RegisterScan, OneThreadGivesTheSameBitsAsTwo) {
   EXPECT_THROW(register_scan(tmpl, lm, tmpl, lm, o), Error);
 }
 
+TEST(RegisterScan, TrackingCanLeaveOutTheStiffestStages) {
+  Mesh tmpl = sphere(24, 48, Eigen::Vector3d(1.15, 0.85, 1.0));
+  tmpl.vertices *= 11.f;
+  const Landmarks lm = face_landmarks();
+  RegistrationOptions o;
+  o.nicp.max_normal_angle_deg = 80;
+  o.nicp.iterations_per_stage = 1;
+  o.nicp.convergence_mm = 0;  // every stage runs all its iterations
+  o.initial_vertices = normalization_transform(lm, "landmarks").apply_rows(tmpl.vertices.cast<double>()).cast<float>();
+  EXPECT_EQ(register_scan(tmpl, lm, tmpl, lm, o).report.iterations, 6);
+  o.track_skip_stages = 4;
+  EXPECT_EQ(register_scan(tmpl, lm, tmpl, lm, o).report.iterations, 2);
+  o.track_skip_stages = 10;  // the last stage always stays
+  EXPECT_EQ(register_scan(tmpl, lm, tmpl, lm, o).report.iterations, 1);
+  o.track_skip_stages = -1;
+  EXPECT_THROW(register_scan(tmpl, lm, tmpl, lm, o), Error);
+}
+
 TEST(RegisterScan, TrackingIgnoresLandmarkNoiseWhereTheSurfaceDidNotMove) {
   // The scan is the start shape itself, but four of its landmarks were marked 2.5 mm off: where
   // the surface did not move, those offsets are noise and must not warp the shape.

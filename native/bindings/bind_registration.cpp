@@ -152,6 +152,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("max_unmatched_fraction", &RegistrationOptions::max_unmatched_fraction)
       .def_readwrite("align_initial", &RegistrationOptions::align_initial)
       .def_readwrite("track_decay_hops", &RegistrationOptions::track_decay_hops)
+      .def_readwrite("track_skip_stages", &RegistrationOptions::track_skip_stages)
       .def_readwrite("track_landmark_noise_mm", &RegistrationOptions::track_landmark_noise_mm)
       .def_readwrite("prior_landmark_noise_mm", &RegistrationOptions::prior_landmark_noise_mm)
       .def_readwrite("track_static_surface_mm", &RegistrationOptions::track_static_surface_mm)

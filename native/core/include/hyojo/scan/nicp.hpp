@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/types.hpp"
 
 namespace hyojo::registration {
@@ -54,5 +55,12 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& template_vertices, 
                         const Eigen::Ref<const RowMatrixXd>& scan_vertices, const Mesh& scan_topology,
                         const std::vector<NicpAnchor>& anchors, const NicpOptions& options, double mm_per_unit,
                         int data_vertex_count = -1, const ProgressFn& progress = {});
+
+// The same on the scan as a closest-point surface already built: a registration builds one per
+// scan (its k-d tree, and for a point cloud its plane fits) for every stage that looks at the scan.
+NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& template_vertices, const Mesh& template_topology,
+                        const TriangleSurface& scan, const std::vector<NicpAnchor>& anchors,
+                        const NicpOptions& options, double mm_per_unit, int data_vertex_count = -1,
+                        const ProgressFn& progress = {});
 
 }  // namespace hyojo::registration

@@ -44,6 +44,9 @@ struct RegistrationOptions {
   // the neck along with an opening jaw).
   bool align_initial = true;
   double track_decay_hops = 20;
+  // While tracking, the ICP leaves out this many of its first (stiffest) stages: the start shape is
+  // the subject's own face, already re-posed and warped, so what those stages would fit is done.
+  int track_skip_stages = 0;
   // While tracking, landmark offsets shorter than this are taken as landmark noise: each offset
   // is scaled by 1 - (noise / length)^2 (non-negative garrote: small offsets vanish, large ones
   // stay nearly whole) before it warps the shape or pulls as a landmark.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hyojo/mesh/mesh.hpp"
+#include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/scan/transform.hpp"
 #include "hyojo/types.hpp"
 
@@ -52,6 +53,16 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
 ShapePriorFit fit_blendshapes(const RowMatrixXd& modes, const Similarity& template_to_shape,
                               const RowMatrixXd& start, const Mesh& template_topology,
                               const Eigen::Ref<const RowMatrixXd>& scan_vertices, const Mesh& scan_topology,
+                              const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
+                              const ShapePriorOptions& options, double mm_per_unit, int data_vertex_count = -1);
+
+// The same two fits on the scan as a closest-point surface already built (a registration builds
+// one per scan and shares it with the ICP).
+ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topology, const TriangleSurface& scan,
+                              const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
+                              const ShapePriorOptions& options, double mm_per_unit, int data_vertex_count = -1);
+ShapePriorFit fit_blendshapes(const RowMatrixXd& modes, const Similarity& template_to_shape,
+                              const RowMatrixXd& start, const Mesh& template_topology, const TriangleSurface& scan,
                               const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
                               const ShapePriorOptions& options, double mm_per_unit, int data_vertex_count = -1);
 

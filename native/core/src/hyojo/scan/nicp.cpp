@@ -11,6 +11,7 @@
 
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/triangle_surface.hpp"
+#include "hyojo/scan/ldlt_rows.hpp"
 #include "hyojo/scan/nested_dissection.hpp"
 #include "hyojo/scan/surface_warp.hpp"
 #include "hyojo/units.hpp"
@@ -25,12 +26,10 @@ T stage_value(const std::vector<T>& v, size_t stage, const char* name) {
   return v[std::min(stage, v.size() - 1)];
 }
 
-void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const Eigen::Ref<const RowMatrixXd>& S,
-                  const std::vector<NicpAnchor>& anchors, const NicpOptions& o, double mm_per_unit) {
+void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const std::vector<NicpAnchor>& anchors, const NicpOptions& o,
+                  double mm_per_unit) {
   if (T.rows() == 0) throw Error("template: no vertices");
-  if (S.rows() == 0) throw Error("scan: no vertices");
   if (!T.allFinite()) throw Error("template: vertices are not finite");
-  if (!S.allFinite()) throw Error("scan: vertices are not finite");
   if (!(mm_per_unit > 0)) throw Error("registration: mm_per_unit must be positive");
   for (const auto& a : anchors)
     if (a.vertex < 0 || a.vertex >= T.rows() || !a.source.allFinite() || !a.target.allFinite())
@@ -56,7 +55,7 @@ class Solver {
     analysed_ = true;
   }
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) {
-    return std::visit([&](auto& s) -> Eigen::MatrixXd { return s.solve(B); }, solver_);
+    return std::visit([&](auto& s) -> Eigen::MatrixXd { return solve_rows(s, B); }, solver_);
   }
 
  private:
@@ -70,13 +69,12 @@ class Solver {
 // One run of the ICP. X (4n x 3) stacks the affine transforms: vertex i ends at [v_i^T 1] X_i.
 class NonrigidIcp {
  public:
-  NonrigidIcp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& template_topology,
-              const Eigen::Ref<const RowMatrixXd>& S, const Mesh& scan_topology,
+  NonrigidIcp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& template_topology, const TriangleSurface& scan,
               const std::vector<NicpAnchor>& anchors, const NicpOptions& o, double mm_per_unit,
               int data_vertex_count)
       : T_(T), n_(static_cast<int>(T.rows())), data_n_(data_vertex_count < 0 ? n_ : std::min(n_, data_vertex_count)),
         ttris_(triangles_of(template_topology, n_, "template")), edges_(mesh_edges(template_topology, n_)),
-        scan_(S, scan_topology, "scan"), anchors_(anchors), o_(o), mm_per_unit_(mm_per_unit),
+        scan_(scan), anchors_(anchors), o_(o), mm_per_unit_(mm_per_unit),
         cos_max_(std::cos(o.max_normal_angle_deg * M_PI / 180.0)), solver_(o.nested_dissection) {
     const double gamma = o.translation_weight / (mm_per_unit / kMillimetresPerCentimetre);
     g2_[3] = gamma * gamma;
@@ -220,7 +218,7 @@ class NonrigidIcp {
   const int n_, data_n_;
   const std::vector<Eigen::Vector3i> ttris_;
   const std::vector<std::pair<int, int>> edges_;
-  const TriangleSurface scan_;
+  const TriangleSurface& scan_;
   const std::vector<NicpAnchor>& anchors_;
   const NicpOptions& o_;
   const double mm_per_unit_, cos_max_;
@@ -240,8 +238,18 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
                         const Eigen::Ref<const RowMatrixXd>& S, const Mesh& scan_topology,
                         const std::vector<NicpAnchor>& anchors, const NicpOptions& o, double mm_per_unit,
                         int data_vertex_count, const ProgressFn& progress) {
-  check_inputs(T, S, anchors, o, mm_per_unit);
-  NonrigidIcp icp(T, template_topology, S, scan_topology, anchors, o, mm_per_unit, data_vertex_count);
+  if (S.rows() == 0) throw Error("scan: no vertices");
+  if (!S.allFinite()) throw Error("scan: vertices are not finite");
+  check_inputs(T, anchors, o, mm_per_unit);  // before the scan's k-d tree is built
+  const TriangleSurface scan(S, scan_topology, "scan");
+  return nonrigid_icp(T, template_topology, scan, anchors, o, mm_per_unit, data_vertex_count, progress);
+}
+
+NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& template_topology,
+                        const TriangleSurface& scan, const std::vector<NicpAnchor>& anchors, const NicpOptions& o,
+                        double mm_per_unit, int data_vertex_count, const ProgressFn& progress) {
+  check_inputs(T, anchors, o, mm_per_unit);
+  NonrigidIcp icp(T, template_topology, scan, anchors, o, mm_per_unit, data_vertex_count);
   return icp.run(progress);
 }
 

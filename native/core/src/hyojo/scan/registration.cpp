@@ -50,6 +50,7 @@ double percentile(std::vector<double> v, double q) {
 void check_inputs(const Mesh& tmesh, const Landmarks& tlm, const Mesh& smesh, const Landmarks& slm,
                   const RegistrationOptions& opt) {
   if (opt.threads < 0) throw Error("registration options: 'threads' must be 0 (all cores) or more");
+  if (opt.track_skip_stages < 0) throw Error("registration options: 'track_skip_stages' must be 0 or more");
   check_finite(tmesh.vertices, "template");
   check_finite(smesh.vertices, "scan");
   validate_landmarks(tlm, "template landmarks");
@@ -82,7 +83,9 @@ struct Scene {
   RowMatrixXd template_vertices, scan_vertices;  // work frame
   LandmarkPairs landmarks;
   bool tracking;  // from a start shape (the subject's registered neutral)
-  std::unique_ptr<TriangleSurface> surface;  // the scan, while tracking
+  // The scan as a closest-point surface, built once (k-d tree; a cloud's plane fits) and used by
+  // every stage: the rigid alignment, the prior or blendshape fit, the gate and the ICP.
+  std::unique_ptr<TriangleSurface> surface;
 };
 
 // The shape the warps and the ICP start from, and the rigid motion it was given.
@@ -107,9 +110,9 @@ StartShape tracked_start(const Scene& s, RegistrationResult& res, const Progress
   if (opt.expression_modes.rows() != 0) {
     report(progress, 0.015, "expression blendshapes");
     const ShapePriorFit fit = fit_blendshapes(opt.expression_modes, s.frame.template_to_work.then(start.alignment),
-                                              start.vertices, s.tmesh, s.scan_vertices, s.smesh,
-                                              s.landmarks.vertex, s.landmarks.on_scan, opt.expression_prior_options,
-                                              kMmPerWorkUnit, opt.data_vertex_count);
+                                              start.vertices, s.tmesh, *s.surface, s.landmarks.vertex,
+                                              s.landmarks.on_scan, opt.expression_prior_options, kMmPerWorkUnit,
+                                              opt.data_vertex_count);
     start.vertices = fit.vertices;
     start.alignment = start.alignment.then(fit.pose);
     res.expression_weights = fit.weights;
@@ -122,7 +125,7 @@ StartShape untracked_start(const Scene& s, RegistrationResult& res, const Progre
   if (s.opt.shape_prior.empty()) return {s.template_vertices, {}, false};
   report(progress, 0.01, "shape prior");
   const ShapePriorFit fit = fit_shape_prior(s.opt.shape_prior.transformed(s.frame.template_to_work), s.tmesh,
-                                            s.scan_vertices, s.smesh, s.landmarks.vertex, s.landmarks.on_scan,
+                                            *s.surface, s.landmarks.vertex, s.landmarks.on_scan,
                                             s.opt.shape_prior_options, kMmPerWorkUnit, s.opt.data_vertex_count);
   res.shape_prior_weights = fit.weights;
   return {fit.vertices, {}, true};
@@ -168,6 +171,18 @@ std::vector<NicpAnchor> icp_anchors(const Scene& s, const WarpedShape& shape, co
     for (int k = 0; k < s.landmarks.size(); ++k)
       if (!moved[k]) anchors[k].target = shape.landmarks.row(k).transpose();
   return anchors;
+}
+
+// The ICP's options without their first `skip` stages (each schedule keeps at least its last value).
+NicpOptions later_stages(NicpOptions o, int skip) {
+  auto drop = [skip](auto& schedule) {
+    const auto keep = std::max<std::ptrdiff_t>(1, static_cast<std::ptrdiff_t>(schedule.size()) - skip);
+    schedule.erase(schedule.begin(), schedule.end() - std::min<std::ptrdiff_t>(keep, schedule.size()));
+  };
+  drop(o.stiffness);
+  drop(o.landmark_weight);
+  drop(o.max_distance_mm);
+  return o;
 }
 
 // Distances of the result to the scan and to the scan's landmarks, in millimetres.
@@ -218,8 +233,8 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
           opt.initial_vertices.rows() != 0, nullptr};
   s.template_vertices = s.frame.template_to_work.apply_rows(tmesh.vertices.cast<double>());
   s.scan_vertices = s.frame.scan_to_work.apply_rows(smesh.vertices.cast<double>());
-  if (s.tracking) s.surface = std::make_unique<TriangleSurface>(s.scan_vertices, smesh, "scan");
   s.landmarks = pair_landmarks(tlm, slm, s.frame, s.template_vertices, opt.ignore_landmarks);
+  s.surface = std::make_unique<TriangleSurface>(s.scan_vertices, smesh, "scan");
 
   RegistrationResult res;
   const StartShape start = s.tracking ? tracked_start(s, res, progress) : untracked_start(s, res, progress);
@@ -228,8 +243,9 @@ RegistrationResult register_scan(const Mesh& tmesh, const Landmarks& tlm, const 
   const WarpedShape warped = warp(s, start, moved);
   const ProgressFn sub = progress ? ProgressFn([&](double f, const std::string& w) { progress(0.05 + 0.9 * f, w); })
                                   : ProgressFn();
-  const NicpResult nr = nonrigid_icp(warped.vertices, tmesh, s.scan_vertices, smesh, icp_anchors(s, warped, moved),
-                                     opt.nicp, kMmPerWorkUnit, opt.data_vertex_count, sub);
+  const NicpOptions nicp = s.tracking ? later_stages(opt.nicp, opt.track_skip_stages) : opt.nicp;
+  const NicpResult nr = nonrigid_icp(warped.vertices, tmesh, *s.surface, icp_anchors(s, warped, moved), nicp,
+                                     kMmPerWorkUnit, opt.data_vertex_count, sub);
   if (smesh.colors.rows() == smesh.vertex_count())
     res.colors = sample_colours(smesh, nr.triangle, nr.barycentric, nr.vertex);
 

@@ -150,9 +150,17 @@ ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topo
                               const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
                               const ShapePriorOptions& opt, double mm_per_unit, int data_vertex_count) {
   check_prior(prior, template_topology, landmark_vertices, landmark_targets);
+  const TriangleSurface scan(scan_vertices, scan_topology, "scan");
+  return fit_shape_prior(prior, template_topology, scan, landmark_vertices, landmark_targets, opt, mm_per_unit,
+                         data_vertex_count);
+}
+
+ShapePriorFit fit_shape_prior(const ShapePrior& prior, const Mesh& template_topology, const TriangleSurface& scan,
+                              const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
+                              const ShapePriorOptions& opt, double mm_per_unit, int data_vertex_count) {
+  check_prior(prior, template_topology, landmark_vertices, landmark_targets);
   const int n = static_cast<int>(prior.mean.rows());
   const auto ttris = triangles_of(template_topology, n, "template");
-  const TriangleSurface scan(scan_vertices, scan_topology, "scan");
   const int data_n = data_vertex_count < 0 ? n : std::min(n, data_vertex_count);
   const double unit = 1.0 / mm_per_unit;  // one millimetre in the frame's units
   const double cos_max = std::cos(opt.max_normal_angle_deg * M_PI / 180.0);
@@ -178,13 +186,22 @@ ShapePriorFit fit_blendshapes(const RowMatrixXd& modes, const Similarity& templa
                               const Eigen::Ref<const RowMatrixXd>& scan_vertices, const Mesh& scan_topology,
                               const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
                               const ShapePriorOptions& options, double mm_per_unit, int data_vertex_count) {
+  const TriangleSurface scan(scan_vertices, scan_topology, "scan");
+  return fit_blendshapes(modes, template_to_shape, start, template_topology, scan, landmark_vertices,
+                         landmark_targets, options, mm_per_unit, data_vertex_count);
+}
+
+ShapePriorFit fit_blendshapes(const RowMatrixXd& modes, const Similarity& template_to_shape,
+                              const RowMatrixXd& start, const Mesh& template_topology, const TriangleSurface& scan,
+                              const std::vector<int>& landmark_vertices, const RowMatrixXd& landmark_targets,
+                              const ShapePriorOptions& options, double mm_per_unit, int data_vertex_count) {
   ShapePrior blendshapes;
   blendshapes.mean = RowMatrixXd::Zero(start.rows(), 3);
   blendshapes.modes = modes;
   blendshapes = blendshapes.transformed(template_to_shape);  // the deltas rotate and scale with the face
   blendshapes.mean = start;
-  return fit_shape_prior(blendshapes, template_topology, scan_vertices, scan_topology, landmark_vertices,
-                         landmark_targets, options, mm_per_unit, data_vertex_count);
+  return fit_shape_prior(blendshapes, template_topology, scan, landmark_vertices, landmark_targets, options,
+                         mm_per_unit, data_vertex_count);
 }
 
 }  // namespace hyojo::registration
