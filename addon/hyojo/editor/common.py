@@ -44,6 +44,50 @@ class SidebarPanel:
     bl_category = "Hyojo"
 
 
+# The sidebar's width less its tabs and the panel's margins (229 - 172 pixels at UI scale 1, measured in
+# Blender 3.4); a box takes 12 more, a label's icon 25.
+SIDEBAR_CHROME = 57
+DEFAULT_SIDEBAR_WIDTH = 229
+BOX_AND_ICON = 12 + 25
+
+
+def draw_wrapped(layout, context, text, icon="NONE"):
+    """A message as lines that each fit the sidebar's width (a label shows one line and cuts the rest
+    off), in a box; the first line carries the icon, the others are indented to match."""
+    import blf
+    scale = context.preferences.view.ui_scale
+    region = getattr(context, "region", None)
+    width = (region.width if region is not None else DEFAULT_SIDEBAR_WIDTH * scale) - (SIDEBAR_CHROME + BOX_AND_ICON) * scale
+    blf.size(0, context.preferences.ui_styles[0].widget.points * scale)
+    box = layout.box()
+    column = box.column(align=True)
+    for k, line in enumerate(wrap_to_width(bpy.app.translations.pgettext_iface(text), width,
+                                           lambda t: blf.dimensions(0, t)[0])):
+        column.label(text=line, icon=icon if k == 0 else "BLANK1", translate=False)
+    return box
+
+
+def wrap_to_width(text, width, measure):
+    """Lines of at most `width` as `measure` says, broken at spaces, or anywhere in a word that has
+    no room of its own (Japanese has no spaces)."""
+    lines = []
+    for paragraph in text.splitlines() or [""]:
+        line = ""
+        for char in paragraph:
+            if measure(line + char) <= width or not line:
+                line += char
+                continue
+            cut = line.rfind(" ")
+            if char == " " or cut <= 0:
+                lines.append(line.rstrip())
+                line = "" if char == " " else char
+            else:
+                lines.append(line[:cut])
+                line = line[cut + 1:] + char
+        lines.append(line)
+    return lines
+
+
 def labelled(layout, data, prop):
     """A field under its own label: at the sidebar's default width a label beside a field has
     about 45 pixels and cuts off longer words ("Fram...", "テキ...")."""

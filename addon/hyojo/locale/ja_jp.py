@@ -80,4 +80,10 @@ JA_JP = {
     "Voice Pitch": "声の高さ",
     "smile_closed": "閉口笑顔",
     "smile_open": "開口笑顔",
+    # the Model panel's summary of the loaded model
+    "%d subjects, %s": "%d 人、%s",
+    "%d components": "主成分 %d 個",
+    "%.1f%% of the variance": "寄与率 %.1f%%",
+    "Cross-validated: %.1f%%": "交差検証: %.1f%%",
+    "Rendering": "レンダリング中",
 }

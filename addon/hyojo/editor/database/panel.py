@@ -2,7 +2,7 @@
 import bpy
 
 from ...core.expressions import ALL_EXPRESSIONS
-from ..common import SidebarPanel
+from ..common import SidebarPanel, labelled
 from ..model.property_group import settings
 from .property_group import FAILED, MISSING, PRESENT, REGISTERED
 
@@ -18,20 +18,20 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
     def draw(self, context):
         s = settings(context)
         layout = self.layout
-        layout.prop(s, "database_dir")
-        row = layout.row(align=True)
-        row.operator("hyojo.scan_database", icon="VIEWZOOM")
-        row.operator("hyojo.import_database", icon="IMPORT")
-        layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
+        # a path under its own label and one button a row: side by side they read "Data...", "Scan Dat..."
+        labelled(layout, s, "database_dir")
         col = layout.column(align=True)
-        col.prop(s, "template_mesh")
-        col.prop(s, "template_landmarks")
-        col.prop(s, "shape_prior")
+        col.operator("hyojo.scan_database", icon="VIEWZOOM")
+        col.operator("hyojo.import_database", icon="IMPORT")
+        layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
+        for prop in ("template_mesh", "template_landmarks", "shape_prior"):
+            labelled(layout, s, prop)
         if s.shape_prior:
+            col = layout.column(align=True)
             col.prop(s, "shape_prior_modes")
             col.prop(s, "shape_prior_weight")
-        col.prop(s, "blendshapes")
-        col.prop(s, "skip_failed")
+        labelled(layout, s, "blendshapes")
+        layout.prop(s, "skip_failed")
         if s.database_rows:
             _draw_rows(layout, s.database_rows)
 

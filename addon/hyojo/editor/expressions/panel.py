@@ -1,7 +1,7 @@
 """Sidebar section Expressions: target face, naming, live strength sliders."""
 import bpy
 
-from ..common import SidebarPanel
+from ..common import SidebarPanel, draw_wrapped
 
 from ...blender import shape_keys
 from ...core.expressions import LEARNT_EXPRESSIONS
@@ -15,7 +15,7 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         obj = context.active_object
         if obj is None or obj.type != "MESH":
-            layout.label(text="Select the neutral face mesh", icon="INFO")
+            draw_wrapped(layout, context, "Select the neutral face mesh", "INFO")
             return
         layout.label(text=obj.name, icon="MESH_DATA")
         layout.prop(obj.hyojo, "naming")

@@ -6,7 +6,7 @@ import bpy
 
 from ...blender.landmarks import landmark_empties
 from ...core.fit.landmark_names import LABELS, PLACED_LANDMARKS, label
-from ..common import SidebarPanel
+from ..common import SidebarPanel, draw_wrapped
 from .property_group import settings
 
 PICTURE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "data",
@@ -41,15 +41,13 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         obj = context.active_object
         if obj is None or obj.type != "MESH":
-            layout.label(text="Select the face mesh", icon="INFO")
+            draw_wrapped(layout, context, "Select the face mesh", "INFO")
             return
         from ... import api
         layout.operator("hyojo.auto_landmarks", icon="SHADERFX")
         warning = api.landmark_warning(obj)
         if warning:
-            box = layout.box()
-            for k, line in enumerate(_wrapped(warning, 38)):
-                box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+            draw_wrapped(layout, context, warning, "ERROR")
         empties = landmark_empties(obj)
         s = settings(obj)
         layout.operator("hyojo.snap_landmarks", icon="SNAP_FACE")
@@ -74,17 +72,6 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
             layout.operator_menu_enum("hyojo.snap_landmark_menu", "landmark", text="Place on Selected Vertex")
         else:
             layout.label(text="No landmarks yet", icon="INFO")
-
-
-def _wrapped(text, width):
-    words, lines, line = text.split(), [], ""
-    for word in words:
-        if line and len(line) + 1 + len(word) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = (line + " " + word).strip()
-    return lines + [line] if line else lines
 
 
 class HYOJO_OT_select_landmark(bpy.types.Operator):

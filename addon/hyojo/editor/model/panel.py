@@ -1,7 +1,9 @@
 """Sidebar section Model."""
 import bpy
 
-from ..common import SidebarPanel
+from ..common import SidebarPanel, draw_wrapped, labelled
+
+iface_ = bpy.app.translations.pgettext_iface
 from .property_group import settings
 
 
@@ -22,34 +24,34 @@ class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
     def draw(self, context):
         s = settings(context)
         layout = self.layout
-        layout.prop(s, "model_path")
+        labelled(layout, s, "model_path")
         layout.prop(s, "method")
-        row = layout.row(align=True)
-        row.prop(s, "components")
-        row.prop(s, "variance")
+        # one number a row: side by side their names are cut ("Compo")
+        col = layout.column(align=True)
+        col.prop(s, "components")
+        col.prop(s, "variance")
         layout.prop(s, "show_advanced")
         if s.show_advanced:
             col = layout.column(align=True)
             col.prop(s, "svm_c")
             col.prop(s, "svm_gamma")
             col.prop(s, "delta")
+        layout.operator("hyojo.build_model", icon="MODIFIER")
         row = layout.row(align=True)
-        row.operator("hyojo.build_model", icon="MODIFIER")
         row.operator("hyojo.load_model", icon="FILE_FOLDER")
         row.operator("hyojo.save_model_as", icon="FILE_TICK", text="")
         missing = _missing_model(s.model_path)
         if missing:
-            box = layout.box()
-            box.label(text=missing[0], icon=missing[1])
+            box = draw_wrapped(layout, context, missing[0], missing[1])
             box.operator("hyojo.load_model", text="Locate Model", icon="VIEWZOOM")
         if s.model_error:
-            box = layout.box()
-            box.label(text=s.model_error, icon="ERROR")
+            draw_wrapped(layout, context, s.model_error, "ERROR")
         if s.model_loaded:
             box = layout.box()
-            box.label(text="%d subjects, %s" % (s.model_subjects, s.model_method))
-            box.label(text="K = %d components (%.1f%% variance)" % (s.model_components, 100 * s.model_explained))
-            box.label(text="Cross-validated accuracy %.1f%%" % (100 * s.model_accuracy))
+            box.label(text=iface_("%d subjects, %s") % (s.model_subjects, s.model_method), translate=False)
+            box.label(text=iface_("%d components") % s.model_components, translate=False)
+            box.label(text=iface_("%.1f%% of the variance") % (100 * s.model_explained), translate=False)
+            box.label(text=iface_("Cross-validated: %.1f%%") % (100 * s.model_accuracy), translate=False)
         else:
             layout.label(text="No model loaded", icon="INFO")
         layout.operator("hyojo.show_error_details", icon="ERROR")

@@ -3,7 +3,7 @@ import bpy
 
 from ...blender.face_parts import has_pack_topology
 from ...core.errors import HyojoError
-from ..common import SidebarPanel, labelled
+from ..common import SidebarPanel, draw_wrapped, labelled
 
 
 def _in_pack_topology(obj):
@@ -20,9 +20,9 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
     def draw(self, context):
         s = context.scene.hyojo_render
         layout = self.layout
-        row = layout.row(align=True)
-        row.prop(s, "engine", text="")
-        row.prop(s, "view", text="")
+        col = layout.column(align=True)  # side by side "Three-quarter" is cut
+        col.prop(s, "engine", text="")
+        col.prop(s, "view", text="")
         # one number a row: two side by side cut their names off at the default width ("Widt", "Heig")
         column = layout.column(align=True)
         column.prop(s, "resolution_x")
@@ -32,7 +32,7 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         layout.operator("hyojo.setup_render", icon="CAMERA_DATA")
         obj = context.active_object
         if obj is not None and obj.type == "MESH" and not _in_pack_topology(obj):
-            layout.label(text="No eyes or teeth: not the face pack's topology", icon="INFO")
+            draw_wrapped(layout, context, "No eyes or teeth: not the face pack's topology", "INFO")
         labelled(layout, s, "movie_path")
         labelled(layout, s, "clip_range")
         if s.clip_range == "CHOSEN":
@@ -41,7 +41,9 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
             row.prop(s, "clip_last")
         job = context.window_manager.hyojo_render_job
         if job.running:
-            layout.prop(job, "progress", text=job.status or "Rendering", slider=True)
+            layout.prop(job, "progress", text="Rendering", slider=True)
+            if job.status:
+                draw_wrapped(layout, context, job.status, "TIME")
             layout.operator("hyojo.cancel_render", icon="CANCEL")
         else:
             layout.operator("hyojo.render_clip", icon="RENDER_ANIMATION")

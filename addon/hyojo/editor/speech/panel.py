@@ -20,9 +20,9 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         if s.source == "TEXT":
             layout.prop(s, "rate")
         elif s.source == "ESPEAK":
-            row = layout.row(align=True)
-            row.prop(s, "voice_rate")
-            row.prop(s, "voice_pitch")
+            col = layout.column(align=True)  # one number a row: side by side "Voice Rate" is cut
+            col.prop(s, "voice_rate")
+            col.prop(s, "voice_pitch")
         elif s.source != "RECORDING":
             labelled(layout, s, "timing_file")
         if s.source != "SCRIPT":

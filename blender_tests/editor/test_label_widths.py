@@ -1,0 +1,119 @@
+"""No label of a Hyojo sidebar panel is cut off at Blender's default sidebar width, in English or in
+Japanese: each panel's draw is recorded (sidebar_layout.RecordingLayout) in the states an artist
+meets (no mesh, a keyed face, every voice and frame choice, a model loaded or failed, a render
+running), and every text is measured with blf against the width Blender gives it."""
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+import sidebar_layout  # noqa: E402  (blender_tests/, on sys.path as blender_scene is)
+
+LANGUAGES = ("en_US", "ja_JP")
+SLIDER_ERROR = "The a slider did nothing: the model file was not found: /home/artist/faces/face.hyojo"
+
+
+def hyojo_panels():
+    from hyojo import blender_classes
+    return [cls for cls in blender_classes._registered
+            if issubclass(cls, bpy.types.Panel) and getattr(cls, "bl_category", "") == "Hyojo"]
+
+
+def drawn_checks(context):
+    return [check for panel in hyojo_panels()
+            for check in sidebar_layout.checks(sidebar_layout.draw(panel, context))]
+
+
+def states(face):
+    """Yields once per state of the sidebar worth measuring, with the scene set up for it."""
+    scene, wm = bpy.context.scene, bpy.context.window_manager
+    view_layer = bpy.context.view_layer
+    view_layer.objects.active = None
+    yield "no mesh"
+    view_layer.objects.active = face
+    yield "a keyed face"
+    s = scene.hyojo
+    s.show_advanced, s.shape_prior = True, "//prior.npz"
+    s.model_loaded, s.model_subjects, s.model_method = True, 12, "rbf"
+    s.model_components, s.model_explained, s.model_accuracy = 11, 0.951, 0.875
+    s.model_error = SLIDER_ERROR
+    row = s.database_rows.add()
+    row.name, row.present = "s001", "PPPPPPPP"
+    wm.hyojo_last_error = "Traceback (most recent call last): " + SLIDER_ERROR
+    from hyojo.blender.landmarks import set_landmarks
+    from hyojo.core.fit.landmark_names import PLACED_LANDMARKS
+    set_landmarks(face, {name: (0.0, 0.0, 0.0) for name in PLACED_LANDMARKS}, 0.1, face.users_collection)
+    yield "a model, its error, landmarks, advanced settings"
+    speech, render = scene.hyojo_speech, scene.hyojo_render
+    for source in speech.bl_rna.properties["source"].enum_items:
+        speech.source = source.identifier
+        for start in speech.bl_rna.properties["start"].enum_items:
+            speech.start = start.identifier
+            yield "voice %s, start %s" % (source.identifier, start.identifier)
+    for frames in render.bl_rna.properties["clip_range"].enum_items:
+        render.clip_range = frames.identifier
+        yield "frames %s" % frames.identifier
+    job = wm.hyojo_render_job
+    job.running, job.progress, job.status = True, 0.4, "Frame 120/445, 2.1 s a frame, 11 min 22 s left"
+    yield "a clip rendering"
+    job.running = False
+
+
+def set_language(language):
+    view = bpy.context.preferences.view
+    view.language = language
+    view.use_translate_interface = language != "en_US"
+
+
+@pytest.fixture(scope="module")
+def face(addon):
+    """A small mesh with Hyojo's expression keys (the panels draw the same for any keyed mesh)."""
+    from hyojo.blender.shape_keys import TAG
+    from hyojo.core.expressions import LEARNT_EXPRESSIONS
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    obj = bpy.context.active_object
+    obj.shape_key_add(name="Basis")
+    for name in LEARNT_EXPRESSIONS:
+        obj.shape_key_add(name=name, from_mix=False)
+    obj.data.shape_keys[TAG] = list(LEARNT_EXPRESSIONS)
+    return obj
+
+
+@pytest.fixture(scope="module")
+def cut_off(face):
+    """{language: ["where (first state): 'text' needs N px, has M"]} over every state."""
+    found = {}
+    for language in LANGUAGES:
+        set_language(language)
+        lines = {}
+        for state in states(face):
+            for check in drawn_checks(bpy.context):
+                need = sidebar_layout.text_width(check.text)
+                if need > check.width:
+                    lines.setdefault((check.where, check.text), "%s (%s): %r needs %d px, has %d" % (
+                        check.where, state, check.text, need, check.width))
+        found[language] = sorted(lines.values())
+    set_language("en_US")
+    return found
+
+
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_no_label_is_cut_off_at_the_default_width(cut_off, language):
+    assert not cut_off[language], "\n".join(cut_off[language])
+
+
+def test_the_measure_finds_a_label_too_long_for_its_cell(addon):
+    """What the issue saw: two operators side by side, each cut ("Scan Dat..."); one a row fits."""
+    class Panel:
+        bl_category = "Hyojo"
+
+        def draw(self, context):
+            row = self.layout.row(align=True)
+            row.operator("hyojo.scan_database", icon="VIEWZOOM")
+            row.operator("hyojo.import_database", icon="IMPORT")
+            self.layout.operator("hyojo.scan_database", icon="VIEWZOOM")
+
+    set_language("en_US")
+    found = sidebar_layout.checks(sidebar_layout.draw(Panel, bpy.context))
+    too_long = [c.text for c in found if sidebar_layout.text_width(c.text) > c.width]
+    assert too_long == ["Scan Database", "Import Meshes"]
