@@ -199,6 +199,13 @@ def text_width(text):
     return blf.dimensions(0, text)[0]
 
 
+def hyojo_panels():
+    """The add-on's sidebar panels, as registered."""
+    from hyojo import blender_classes
+    return [cls for cls in blender_classes._registered
+            if issubclass(cls, bpy.types.Panel) and getattr(cls, "bl_category", "") == "Hyojo"]
+
+
 def draw(panel_class, context):
     """The recorded layout of one panel's draw in this context."""
     class Panel:

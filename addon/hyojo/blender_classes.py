@@ -12,15 +12,15 @@ _handlers = []
 def _classes():
     """Every class in registration order: property groups before what points at them, and panels in
     the order the sidebar shows them (Database, Model, Landmarks, Expressions, Animate, Render)."""
-    from .editor.common import HYOJO_OT_show_error_details
+    from .editor.common import HYOJO_OT_dismiss_error, HYOJO_OT_show_error_details
     from .editor.preferences import HYOJO_AP_preferences
-    from .editor.database.ops import HYOJO_OT_import_database, HYOJO_OT_save_landmarks, HYOJO_OT_scan_database
+    from .editor.database.ops import HYOJO_OT_import_database, HYOJO_OT_scan_database
     from .editor.database.panel import HYOJO_PT_database
     from .editor.database.property_group import HyojoDatabaseRow
     from .editor.expressions.ops import HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys
     from .editor.expressions.panel import HYOJO_PT_expressions
-    from .editor.landmarks.ops import (HYOJO_OT_add_landmarks, HYOJO_OT_auto_landmarks, HYOJO_OT_snap_landmark,
-                                       HYOJO_OT_snap_landmarks)
+    from .editor.landmarks.ops import (HYOJO_OT_add_landmarks, HYOJO_OT_auto_landmarks, HYOJO_OT_save_landmarks,
+                                       HYOJO_OT_snap_landmark, HYOJO_OT_snap_landmarks)
     from .editor.landmarks.panel import HYOJO_OT_select_landmark, HYOJO_OT_snap_landmark_menu, HYOJO_PT_landmarks
     from .editor.landmarks.property_group import HyojoLandmarkSettings
     from .editor.expressions.property_group import HyojoObjectSettings
@@ -37,7 +37,7 @@ def _classes():
     from .editor.speech.panel import HYOJO_PT_animate
     from .editor.speech.property_group import HyojoSpeechSettings
     return [HYOJO_AP_preferences, HyojoDatabaseRow, HyojoSceneSettings, HyojoObjectSettings,
-            HYOJO_OT_show_error_details, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
+            HYOJO_OT_show_error_details, HYOJO_OT_dismiss_error, HYOJO_OT_scan_database, HYOJO_OT_build_model, HYOJO_OT_load_model,
             HYOJO_OT_save_model_as, HYOJO_OT_import_database, HYOJO_OT_save_landmarks,
             HYOJO_OT_add_expression_keys, HYOJO_OT_remove_expression_keys,
             HyojoLandmarkSettings, HYOJO_OT_auto_landmarks, HYOJO_OT_add_landmarks, HYOJO_OT_snap_landmarks,
@@ -52,7 +52,7 @@ def _classes():
 # gives their properties in this order.
 SETTINGS = (("Scene", "hyojo"), ("Object", "hyojo"), ("Scene", "hyojo_speech"), ("Scene", "hyojo_render"),
             ("WindowManager", "hyojo_last_error"), ("WindowManager", "hyojo_render_job"),
-            ("Object", "hyojo_landmarks"))
+            ("Object", "hyojo_landmarks"), ("WindowManager", "hyojo_last_error_section"))
 
 
 def _setting_properties():
@@ -64,7 +64,7 @@ def _setting_properties():
     return [bpy.props.PointerProperty(type=HyojoSceneSettings), bpy.props.PointerProperty(type=HyojoObjectSettings),
             bpy.props.PointerProperty(type=HyojoSpeechSettings), bpy.props.PointerProperty(type=HyojoRenderSettings),
             bpy.props.StringProperty(), bpy.props.PointerProperty(type=HyojoRenderJob),
-            bpy.props.PointerProperty(type=HyojoLandmarkSettings)]
+            bpy.props.PointerProperty(type=HyojoLandmarkSettings), bpy.props.StringProperty()]
 
 
 def register():

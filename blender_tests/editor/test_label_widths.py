@@ -12,14 +12,8 @@ LANGUAGES = ("en_US", "ja_JP")
 SLIDER_ERROR = "The a slider did nothing: the model file was not found: /home/artist/faces/face.hyojo"
 
 
-def hyojo_panels():
-    from hyojo import blender_classes
-    return [cls for cls in blender_classes._registered
-            if issubclass(cls, bpy.types.Panel) and getattr(cls, "bl_category", "") == "Hyojo"]
-
-
 def drawn_checks(context):
-    return [check for panel in hyojo_panels()
+    return [check for panel in sidebar_layout.hyojo_panels()
             for check in sidebar_layout.checks(sidebar_layout.draw(panel, context))]
 
 
@@ -38,11 +32,15 @@ def states(face):
     s.model_error = SLIDER_ERROR
     row = s.database_rows.add()
     row.name, row.present = "s001", "PPPPPPPP"
-    wm.hyojo_last_error = "Traceback (most recent call last): " + SLIDER_ERROR
+    wm.hyojo_last_error = "Traceback (most recent call last):\n  File x, line 1\nValueError: " + SLIDER_ERROR
+    scene.hyojo_speech.reading_warnings = "東京特許許可局: read by the fallback reader (write it in kana to be sure)"
     from hyojo.blender.landmarks import set_landmarks
     from hyojo.core.fit.landmark_names import PLACED_LANDMARKS
     set_landmarks(face, {name: (0.0, 0.0, 0.0) for name in PLACED_LANDMARKS}, 0.1, face.users_collection)
-    yield "a model, its error, landmarks, advanced settings"
+    face["hyojo_source"] = "/home/artist/db/s001_neutral.obj"  # a database mesh: Save Landmarks shows
+    for section in ("database", "model", "landmarks", "expressions", "speech", "render"):
+        wm.hyojo_last_error_section = section
+        yield "a model, an error in %s, landmarks, advanced settings" % section
     speech, render = scene.hyojo_speech, scene.hyojo_render
     for source in speech.bl_rna.properties["source"].enum_items:
         speech.source = source.identifier

@@ -8,8 +8,10 @@ from ..core.errors import HyojoError
 
 
 def report_failure(operator, error):
-    """Report an error in the status bar; keep the traceback for the details dialog."""
+    """Report an error in the status bar; keep the traceback for the details dialog, and the section
+    of the operator that failed, whose panel shows the error."""
     wm = bpy.context.window_manager
+    wm.hyojo_last_error_section = section_of(type(operator).__module__)
     if isinstance(error, HyojoError):
         message = str(error)
         wm.hyojo_last_error = message
@@ -95,6 +97,36 @@ def labelled(layout, data, prop):
     column.label(text=data.bl_rna.properties[prop].name)
     column.prop(data, prop, text="")
     return column
+
+
+def section_of(module_name):
+    """The sidebar section a module of editor/ belongs to: hyojo.editor.model.ops -> "model"."""
+    return module_name.split(".")[-2]
+
+
+def draw_errors(layout, context, module_name):
+    """The last error, in the panel of the step that failed (module_name: the panel's __name__): its
+    message wrapped to the sidebar, Error Details for the whole of it, and a button to dismiss it."""
+    wm = context.window_manager
+    if not wm.hyojo_last_error or wm.hyojo_last_error_section != section_of(module_name):
+        return
+    lines = [line for line in wm.hyojo_last_error.splitlines() if line.strip()]
+    # a traceback's last line says what went wrong; a Hyojo error's first line does
+    message = lines[-1] if lines[0].startswith("Traceback") else lines[0]
+    box = draw_wrapped(layout, context, message, "ERROR")
+    row = box.row(align=True)
+    row.operator("hyojo.show_error_details", icon="TEXT")
+    row.operator("hyojo.dismiss_error", text="", icon="X")
+
+
+class HYOJO_OT_dismiss_error(bpy.types.Operator):
+    """Hide the last error's box (Error Details still shows it until the next error)"""
+    bl_idname = "hyojo.dismiss_error"
+    bl_label = "Dismiss Error"
+
+    def execute(self, context):
+        context.window_manager.hyojo_last_error_section = ""
+        return {"FINISHED"}
 
 
 class Progress:

@@ -1,22 +1,21 @@
 """Database operators: list the folder's subjects, import its meshes with their landmarks as
-movable empties, and save moved landmarks back to their files."""
-import os
-
+movable empties (Save Landmarks, in the Landmarks section, writes them back)."""
 import bpy
 
 from ... import api
 from ...blender import mesh_arrays
-from ...blender.landmarks import add_landmark_empty, landmarks_from_empties
+from ...blender.landmarks import add_landmark_empty
 from ...core.expressions import ALL_EXPRESSIONS
 from ...core.meshio import read_mesh
-from ...core.model.database import landmarks_file_for, read_landmarks_json, scan_database_folder, write_landmarks_json
-from ..common import FaceOperator, Progress, report_failure
+from ...core.model.database import landmarks_file_for, read_landmarks_json, scan_database_folder
+from ..common import Progress, report_failure
 from ..model.property_group import settings
 from .property_group import MISSING, PRESENT
 
 COLLECTION = "Hyojo Database"
 SOURCE = "hyojo_source"            # object property: the mesh file it came from
-LANDMARKS_FILE = "hyojo_landmarks"  # object property: its landmarks file
+# object property: its landmarks file (not "hyojo_landmarks": that name is the landmark settings)
+LANDMARKS_FILE = "hyojo_landmarks_file"
 # An imported landmark empty's size, as a share of its mesh's largest extent.
 LANDMARK_SIZE = 0.006
 
@@ -115,30 +114,4 @@ class HYOJO_OT_import_database(bpy.types.Operator):
         finally:
             progress.end()
         self.report({"INFO"}, "Imported %d meshes into '%s'" % (len(keys), COLLECTION))
-        return {"FINISHED"}
-
-
-class HYOJO_OT_save_landmarks(FaceOperator):
-    """Write the active object's landmark empties back to its landmarks file"""
-    bl_idname = "hyojo.save_landmarks"
-    bl_label = "Save Landmarks"
-
-    def execute(self, context):
-        obj = context.active_object
-        points = landmarks_from_empties(obj)
-        if not points:
-            self.report({"ERROR"}, "%s has no landmark empties" % obj.name)
-            return {"CANCELLED"}
-        path = obj.get(LANDMARKS_FILE) or (os.path.splitext(obj[SOURCE])[0] + ".landmarks.json"
-                                             if SOURCE in obj else None)
-        if not path:
-            self.report({"ERROR"}, "%s was not imported from a database; nowhere to save" % obj.name)
-            return {"CANCELLED"}
-        try:
-            units = read_landmarks_json(path)[1] if os.path.exists(path) else None
-            write_landmarks_json(path, points, units)
-        except Exception as error:  # noqa: BLE001
-            return report_failure(self, error)
-        obj[LANDMARKS_FILE] = path
-        self.report({"INFO"}, "Saved %d landmarks to %s" % (len(points), path))
         return {"FINISHED"}

@@ -2,7 +2,7 @@
 import bpy
 
 from ...core.expressions import ALL_EXPRESSIONS
-from ..common import SidebarPanel, labelled
+from ..common import SidebarPanel, draw_errors, labelled
 from ..model.property_group import settings
 from .property_group import FAILED, MISSING, PRESENT, REGISTERED
 
@@ -23,7 +23,6 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
         col = layout.column(align=True)
         col.operator("hyojo.scan_database", icon="VIEWZOOM")
         col.operator("hyojo.import_database", icon="IMPORT")
-        layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
         for prop in ("template_mesh", "template_landmarks", "shape_prior"):
             labelled(layout, s, prop)
         if s.shape_prior:
@@ -34,6 +33,7 @@ class HYOJO_PT_database(SidebarPanel, bpy.types.Panel):
         layout.prop(s, "skip_failed")
         if s.database_rows:
             _draw_rows(layout, s.database_rows)
+        draw_errors(layout, context, __name__)
 
 
 def _draw_rows(layout, rows):

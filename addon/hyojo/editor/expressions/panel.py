@@ -1,7 +1,7 @@
 """Sidebar section Expressions: target face, naming, live strength sliders."""
 import bpy
 
-from ..common import SidebarPanel, draw_wrapped
+from ..common import SidebarPanel, draw_errors, draw_wrapped
 
 from ...blender import shape_keys
 from ...core.expressions import LEARNT_EXPRESSIONS
@@ -26,3 +26,6 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
             for e in LEARNT_EXPRESSIONS:
                 col.prop(obj.hyojo, "strength_" + e)
             layout.operator("hyojo.remove_expression_keys", icon="X")
+        if context.scene.hyojo.model_error:  # a strength slider's, shown beside the sliders
+            draw_wrapped(layout, context, context.scene.hyojo.model_error, "ERROR")
+        draw_errors(layout, context, __name__)

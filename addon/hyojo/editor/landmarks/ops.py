@@ -1,5 +1,8 @@
 """Landmark operators: Auto Place, Add Landmarks (rough, by the bounding box), Snap to Surface, one
-landmark onto the selected vertex; and the handler that mirrors a moved landmark onto its twin."""
+landmark onto the selected vertex, Save Landmarks (an imported database mesh's, back to its file); and
+the handler that mirrors a moved landmark onto its twin."""
+import os
+
 import bpy
 import numpy as np
 
@@ -10,7 +13,9 @@ from ...blender.landmarks import (WARNING_PROPERTY, add_landmark_empty, landmark
                                   landmarks_from_empties, mirrored, moved_since_placed, remember_place)
 from ...core.fit.face_fit import similarity_fit
 from ...core.fit.landmark_names import PLACED_LANDMARKS, TWINS
-from ..common import ObjectModeFaceOperator, Progress, report_failure
+from ...core.model.database import read_landmarks_json, write_landmarks_json
+from ..common import FaceOperator, ObjectModeFaceOperator, Progress, report_failure
+from ..database.ops import LANDMARKS_FILE, SOURCE
 
 
 class HYOJO_OT_auto_landmarks(ObjectModeFaceOperator):
@@ -131,3 +136,29 @@ def mirror_moved_landmarks(scene, depsgraph):
         if twin is not None and target is not None and twin not in moved:
             twin.matrix_world.translation = target
             remember_place(twin)
+
+
+class HYOJO_OT_save_landmarks(FaceOperator):
+    """Write the active object's landmark empties back to its landmarks file"""
+    bl_idname = "hyojo.save_landmarks"
+    bl_label = "Save Landmarks"
+
+    def execute(self, context):
+        obj = context.active_object
+        points = landmarks_from_empties(obj)
+        if not points:
+            self.report({"ERROR"}, "%s has no landmark empties" % obj.name)
+            return {"CANCELLED"}
+        path = obj.get(LANDMARKS_FILE) or (os.path.splitext(obj[SOURCE])[0] + ".landmarks.json"
+                                             if SOURCE in obj else None)
+        if not path:
+            self.report({"ERROR"}, "%s was not imported from a database; nowhere to save" % obj.name)
+            return {"CANCELLED"}
+        try:
+            units = read_landmarks_json(path)[1] if os.path.exists(path) else None
+            write_landmarks_json(path, points, units)
+        except Exception as error:  # noqa: BLE001
+            return report_failure(self, error)
+        obj[LANDMARKS_FILE] = path
+        self.report({"INFO"}, "Saved %d landmarks to %s" % (len(points), path))
+        return {"FINISHED"}

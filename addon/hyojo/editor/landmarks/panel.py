@@ -6,7 +6,8 @@ import bpy
 
 from ...blender.landmarks import landmark_empties
 from ...core.fit.landmark_names import LABELS, PLACED_LANDMARKS, label
-from ..common import SidebarPanel, draw_wrapped
+from ..common import SidebarPanel, draw_errors, draw_wrapped
+from ..database.ops import LANDMARKS_FILE, SOURCE
 from .property_group import settings
 
 PICTURE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "data",
@@ -70,8 +71,11 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
             if others:
                 col.label(text="and %d more" % len(others))
             layout.operator_menu_enum("hyojo.snap_landmark_menu", "landmark", text="Place on Selected Vertex")
+            if SOURCE in obj or LANDMARKS_FILE in obj:  # a database mesh: its landmarks file is rewritten
+                layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
         else:
             layout.label(text="No landmarks yet", icon="INFO")
+        draw_errors(layout, context, __name__)
 
 
 class HYOJO_OT_select_landmark(bpy.types.Operator):

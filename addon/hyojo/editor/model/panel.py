@@ -1,7 +1,7 @@
 """Sidebar section Model."""
 import bpy
 
-from ..common import SidebarPanel, draw_wrapped, labelled
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 iface_ = bpy.app.translations.pgettext_iface
 from .property_group import settings
@@ -44,8 +44,6 @@ class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
         if missing:
             box = draw_wrapped(layout, context, missing[0], missing[1])
             box.operator("hyojo.load_model", text="Locate Model", icon="VIEWZOOM")
-        if s.model_error:
-            draw_wrapped(layout, context, s.model_error, "ERROR")
         if s.model_loaded:
             box = layout.box()
             box.label(text=iface_("%d subjects, %s") % (s.model_subjects, s.model_method), translate=False)
@@ -54,4 +52,4 @@ class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
             box.label(text=iface_("Cross-validated: %.1f%%") % (100 * s.model_accuracy), translate=False)
         else:
             layout.label(text="No model loaded", icon="INFO")
-        layout.operator("hyojo.show_error_details", icon="ERROR")
+        draw_errors(layout, context, __name__)

@@ -3,7 +3,7 @@ import bpy
 
 from ...blender.face_parts import has_pack_topology
 from ...core.errors import HyojoError
-from ..common import SidebarPanel, draw_wrapped, labelled
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 
 def _in_pack_topology(obj):
@@ -51,3 +51,4 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         layout.operator("hyojo.render_contact_sheet", icon="IMAGE_DATA")
         labelled(layout, s, "gltf_path")
         layout.operator("hyojo.export_gltf", icon="EXPORT")
+        draw_errors(layout, context, __name__)

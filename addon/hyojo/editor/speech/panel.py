@@ -2,7 +2,7 @@
 import bpy
 
 from ... import api
-from ..common import SidebarPanel, labelled
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 iface_ = bpy.app.translations.pgettext_iface
 
@@ -42,6 +42,5 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")
         if s.reading_warnings:
             # words read by a fallback (or skipped): the user may want to write them in kana
-            box = layout.box()
-            for line in s.reading_warnings.splitlines():
-                box.label(text=line, icon="ERROR")
+            draw_wrapped(layout, context, s.reading_warnings, "ERROR")
+        draw_errors(layout, context, __name__)
