@@ -70,6 +70,22 @@ def face_object(mesh_db, name="face", remesh=False):
     return obj
 
 
+def keyed_sphere():
+    """A UV sphere with Hyojo's (empty) expression keys, active in a new empty scene: what the
+    panels and the speech keys need, without building a model."""
+    import bpy
+    from hyojo.blender.shape_keys import TAG
+    from hyojo.core.expressions import LEARNT_EXPRESSIONS
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    obj = bpy.context.active_object
+    obj.shape_key_add(name="Basis")
+    for name in LEARNT_EXPRESSIONS:
+        obj.shape_key_add(name=name, from_mix=False)
+    obj.data.shape_keys[TAG] = list(LEARNT_EXPRESSIONS)
+    return obj
+
+
 def key_positions(obj, name):
     block = obj.data.shape_keys.key_blocks[name]
     co = np.empty(3 * len(block.data), np.float32)

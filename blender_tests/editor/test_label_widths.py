@@ -65,16 +65,8 @@ def set_language(language):
 @pytest.fixture(scope="module")
 def face(addon):
     """A small mesh with Hyojo's expression keys (the panels draw the same for any keyed mesh)."""
-    from hyojo.blender.shape_keys import TAG
-    from hyojo.core.expressions import LEARNT_EXPRESSIONS
-    bpy.ops.wm.read_homefile(use_empty=True)
-    bpy.ops.mesh.primitive_uv_sphere_add()
-    obj = bpy.context.active_object
-    obj.shape_key_add(name="Basis")
-    for name in LEARNT_EXPRESSIONS:
-        obj.shape_key_add(name=name, from_mix=False)
-    obj.data.shape_keys[TAG] = list(LEARNT_EXPRESSIONS)
-    return obj
+    from blender_scene import keyed_sphere
+    return keyed_sphere()
 
 
 @pytest.fixture(scope="module")

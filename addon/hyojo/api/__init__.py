@@ -14,10 +14,10 @@ from .landmarks import auto_place_landmarks, landmark_warning, snap_landmarks_to
 from .model import build_model, load_model
 from .render import (add_face_parts, clip_frames, contact_sheet_tiles, parts_missing_reason, render_clip,
                      render_contact_sheet, setup_render, start_render_clip)
-from .speech import (animate_espeak, animate_expression, animate_lab, animate_recording, animate_script,
-                     animate_text, animate_timeline, animate_voicevox, bake_shapes, next_start_frame)
+from .speech import (add_mora_markers, animate_espeak, animate_expression, animate_lab, animate_recording,
+                     animate_script, animate_text, animate_timeline, animate_voicevox, bake_shapes, next_start_frame)
 
-__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "animate_espeak", "animate_expression",
+__all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "add_mora_markers", "animate_espeak", "animate_expression",
            "animate_lab", "animate_recording", "animate_script", "animate_text", "animate_timeline",
            "animate_voicevox", "auto_place_landmarks", "bake_shapes", "binding_of", "bpy_path", "build_model",
            "clip_frames", "contact_sheet_tiles", "export_gltf", "fit_face", "landmark_name", "landmark_warning",

@@ -102,7 +102,22 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
         speech_keys.add_sound(bpy.context.scene, sound, start_frame)
     mora_frames = _mora_frames(timeline, track, start_frame)
     speech_keys.store_morae(strip, mora_frames)  # the captions read them back
-    return _result(label, start_frame, track, len(timeline.morae), strip.action, mora_frames)
+    result = _result(label, start_frame, track, len(timeline.morae), strip.action, mora_frames)
+    result["mora_starts"] = [(int(start_frame + tm.start_frame), tm.mora.text) for tm in timeline.morae
+                             if not tm.mora.is_pause]
+    return result
+
+
+def add_mora_markers(scene, result):
+    """Timeline markers for an utterance an animate_* function keyed (its `result`): one per spoken
+    mora, named by its kana, at the mora's first frame. They go with the utterance: animating over
+    it again or removing Hyojo's keys removes them, and no other marker. Returns how many were added."""
+    import bpy
+    from ..blender import speech_markers
+    action = bpy.data.actions.get(result.get("action", ""))
+    if action is None or not result.get("mora_starts"):
+        return 0
+    return speech_markers.add_markers(scene, action, result["mora_starts"])
 
 
 def _mora_frames(timeline, track, start_frame):

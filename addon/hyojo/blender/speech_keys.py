@@ -6,6 +6,7 @@ import bpy
 import numpy as np
 
 from .compat import action_fcurves, key_action, sequencer_strips
+from .speech_markers import remove_markers
 
 UTTERANCE_TAG = "hyojo_utterance"
 MORAE_TAG = "hyojo_morae"   # on an utterance's Action, JSON: [[frame from the strip's start, kana], ...]
@@ -141,6 +142,7 @@ def remove_utterances(key, first_frame, last_frame):
             if action is None or UTTERANCE_TAG not in action:
                 continue
             track.strips.remove(strip)
+            remove_markers(action)
             if action.users == 0:
                 bpy.data.actions.remove(action)
             removed += 1

@@ -86,4 +86,5 @@ JA_JP = {
     "%.1f%% of the variance": "寄与率 %.1f%%",
     "Cross-validated: %.1f%%": "交差検証: %.1f%%",
     "Rendering": "レンダリング中",
+    "Mora Markers": "モーラのマーカー",
 }

@@ -24,8 +24,9 @@ class HYOJO_OT_animate_speech(FaceOperator):
         try:
             s.reading_warnings = ""
             if s.source == "SCRIPT":
-                return self._report_script(s, api.animate_script(obj, s.timing_file, start,
-                                                                 spelling=s.spelling, **options))
+                results = api.animate_script(obj, s.timing_file, start, spelling=s.spelling, **options)
+                self._add_markers(context, s, [r for r in results if "error" not in r])
+                return self._report_script(s, results)
             if s.source == "TEXT":
                 result = api.animate_text(obj, s.text, start, rate=s.rate, smile=s.smile, sound=sound,
                                           spelling=s.spelling, **options)
@@ -47,11 +48,18 @@ class HYOJO_OT_animate_speech(FaceOperator):
             else:
                 result = api.animate_lab(obj, api.bpy_path(s.timing_file), sound, start, smile=s.smile,
                                          **options)
+            self._add_markers(context, s, [result])
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         self.report({"INFO"}, "Keyed %d morae, frames %d-%d" % (result["morae"], result["start_frame"],
                                                                  result["end_frame"]))
         return {"FINISHED"}
+
+    @staticmethod
+    def _add_markers(context, s, results):
+        if s.markers:
+            for result in results:
+                api.add_mora_markers(context.scene, result)
 
     def _report_warnings(self, s, warnings):
         """Words read by a fallback: reported, and kept for the panel to show."""

@@ -37,6 +37,7 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         row = layout.row()
         row.prop(s, "blinks")
         row.prop(s, "baked")
+        layout.prop(s, "markers")
         if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")

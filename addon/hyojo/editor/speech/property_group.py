@@ -40,6 +40,9 @@ class HyojoSpeechSettings(bpy.types.PropertyGroup):
     blinks: bpy.props.BoolProperty(name="Blinks", default=True,
                                    description="Blink while speaking, about 26 times a minute as people do in "
                                                "conversation (needs the blink key, made with the expression keys)")
+    markers: bpy.props.BoolProperty(name="Mora Markers", default=False,
+                                    description="A timeline marker at each mora, named by its kana; animating "
+                                                "again or Remove Hyojo Keys removes them, your own markers stay")
     baked: bpy.props.BoolProperty(name="Baked", default=False,
                                   description="A key on every frame instead of a few editable Bezier keys per mouth "
                                               "shape: follows the easing exactly, not meant for editing by hand")
