@@ -129,4 +129,11 @@ def scene_settings(scene, obj):
             "materials": [m.name if m else None for m in obj.data.materials],
             "objects": sorted(o.name for o in bpy.data.objects),
             "collections": sorted(c.name for c in bpy.data.collections),
-            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty}
+            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty,
+            "stamp": {p.identifier: _plain(getattr(r, p.identifier)) for p in r.bl_rna.properties
+                      if p.identifier.startswith(("use_stamp", "stamp_"))}}   # a contact sheet's labels use them
+
+
+def _plain(value):
+    """An RNA value comparable after the fact (a colour array as a tuple)."""
+    return value if isinstance(value, (bool, int, float, str)) else tuple(value)

@@ -1,7 +1,8 @@
-"""Render Clip as a background job (jobs/render_job.py, hyojo.api.ClipRender, the operator): the
-movie is rendered by a separate Blender from a copy of the scene, so every setting of the artist's
-scene is the same before and after; the chosen frames are rendered; Cancel stops it and leaves no
-file; the camera and lights are made once, in their own collection."""
+"""Render Clip and Render Contact Sheet as background jobs (jobs/render_job.py,
+hyojo.api.BackgroundRender, the operators): the movie or sheet is rendered by a separate Blender
+from a copy of the scene, so every setting of the artist's scene (the stamp settings a sheet's
+labels use included) is the same before and after; the chosen frames are rendered; Cancel stops it
+and leaves no file; the camera and lights are made once, in their own collection."""
 import os
 import time
 
@@ -35,6 +36,17 @@ def test_render_clip_leaves_the_scene_as_it_was(face, tmp_path):
     assert (tmp_path / "clip.mp4").stat().st_size > 1000
     assert settings(scene, face) == before
     assert os.listdir(tmp_path) == ["clip.mp4"]
+
+
+def test_a_cancelled_contact_sheet_leaves_no_file(face, tmp_path):
+    import hyojo.api as api
+    scene = bpy.context.scene
+    before = settings(scene, face)
+    sheet = api.start_render_contact_sheet(scene, face, str(tmp_path / "sheet.png"))
+    assert sheet.poll() is None   # rendering in its own Blender
+    sheet.cancel()
+    assert sheet.poll() is not None and os.listdir(tmp_path) == [] and not os.path.exists(sheet.folder)
+    assert settings(scene, face) == before
 
 
 def test_chosen_frames_and_cancel(face, tmp_path):

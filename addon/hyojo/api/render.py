@@ -113,12 +113,14 @@ def clip_frames(scene, obj, which="SCENE", chosen=None):
     return scene.frame_start, scene.frame_end
 
 
-class ClipRender:
-    """A clip rendering in its own Blender (jobs/render_job.py) from a saved copy of the scene, so the
-    artist's scene is never touched: poll() while it runs, finish() puts the movie in place, cancel()
-    stops it and leaves no file. `done`, `total` and `text` say how far it is."""
+class BackgroundRender:
+    """A clip or a contact sheet rendering in its own Blender (jobs/render_job.py) from a saved copy of
+    the scene, so the artist's scene is never touched: poll() while it runs, finish() puts the file in
+    place, cancel() stops it and leaves no file. The job's `done`, `total` and `text` say how far it is.
+    `work` is what to render: {"kind": "clip", "frames": [first, last]} or {"kind": "sheet",
+    "tiles": [[frame, label], ...]}."""
 
-    def __init__(self, scene, obj, path, frames, setup):
+    def __init__(self, scene, obj, path, work, setup):
         from ..core.atomic import replacing
         from ..core.background_job import BackgroundJob
         import bpy
@@ -132,12 +134,12 @@ class ClipRender:
             bpy.ops.wm.save_as_mainfile(filepath=copy, copy=True, relative_remap=True)
             job = os.path.join(self.folder, "job.json")
             with open(job, "w", encoding="utf-8") as f:
-                json.dump({"object": obj.name, "output": output, "frames": [int(x) for x in frames],
-                           "setup": setup, "scene": scene.name}, f)
+                json.dump(dict(work, object=obj.name, output=output, setup=setup, scene=scene.name), f,
+                          ensure_ascii=False)
             script = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "jobs",
                                   "render_job.py")
             self.job = BackgroundJob([bpy.app.binary_path or sys.executable, "-b", "--factory-startup", copy,
-                                      "--python", script, "--", job], what="clip render")
+                                      "--python", script, "--", job], what="%s render" % work["kind"])
         except BaseException as error:
             self._clean(error)
             raise
@@ -146,7 +148,7 @@ class ClipRender:
         return self.job.poll()
 
     def finish(self):
-        """After the job ended: the movie moved onto `path` (returned), or HyojoError with its reason."""
+        """After the job ended: the file moved onto `path` (returned), or HyojoError with its reason."""
         try:
             self.job.check()
         except HyojoError as error:
@@ -161,7 +163,7 @@ class ClipRender:
         self._clean(HyojoError("cancelled"))
 
     def wait(self, progress=None):
-        """Blocks until done (progress(fraction, text) meanwhile) and returns the movie's path."""
+        """Blocks until done (progress(fraction, text) meanwhile) and returns the file's path."""
         try:
             self.job.wait(progress)
         except HyojoError:
@@ -169,15 +171,32 @@ class ClipRender:
         return self.finish()
 
     def _clean(self, error):
-        self._output.__exit__(type(error), error, None)   # removes the half-written movie
+        self._output.__exit__(type(error), error, None)   # removes the half-written file
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def _open_scene(scene):
+    import bpy
+    if scene != bpy.context.scene:   # the copy opens on the window's scene
+        raise HyojoError("render the scene that is open (%s), not %s" % (bpy.context.scene.name, scene.name))
 
 
 def start_render_clip(scene, obj, path, frames=None, setup=None):
     """Starts rendering frames (first, last) (default: the scene's range) of `scene` to the MP4
     `path` in a separate Blender; `setup` (setup_render's keywords) is used there only when the
-    scene has no camera yet. Returns the ClipRender to watch."""
-    import bpy
-    if scene != bpy.context.scene:   # the copy opens on the window's scene
-        raise HyojoError("render the scene that is open (%s), not %s" % (bpy.context.scene.name, scene.name))
-    return ClipRender(scene, obj, path, frames or (scene.frame_start, scene.frame_end), setup)
+    scene has no camera yet. Returns the BackgroundRender to watch."""
+    _open_scene(scene)
+    frames = frames or (scene.frame_start, scene.frame_end)
+    return BackgroundRender(scene, obj, path, {"kind": "clip", "frames": [int(f) for f in frames]}, setup)
+
+
+def start_render_contact_sheet(scene, obj, path, setup=None):
+    """Starts rendering obj's contact sheet (a labelled tile per spoken mora, contact_sheet_tiles) to
+    the PNG `path` in a separate Blender, like start_render_clip: `scene` is not touched (its stamp
+    and output settings included), `setup` is used there only when the scene has no camera yet.
+    Returns the BackgroundRender to watch."""
+    _open_scene(scene)
+    tiles = contact_sheet_tiles(obj)
+    if not tiles:
+        raise HyojoError("No Hyojo speech on %s; use Animate first" % obj.name)
+    return BackgroundRender(scene, obj, path, {"kind": "sheet", "tiles": [[int(f), t] for f, t in tiles]}, setup)

@@ -1,8 +1,10 @@
-"""Render Clip in its own headless Blender, on a saved copy of the artist's scene, so their scene
-is never touched and Blender stays responsive; the add-on's operator watches it (progress, Cancel).
+"""Render Clip and Render Contact Sheet in their own headless Blender, on a saved copy of the artist's
+scene, so their scene is never touched and Blender stays responsive; the add-on's operator watches
+it (progress, Cancel).
 
 blender -b --factory-startup COPY.blend --python render_job.py -- JOB.json
-JOB.json: {"object": face name, "output": movie path, "frames": [first, last], "setup": keywords of
+JOB.json: {"kind": "clip" or "sheet", "object": face name, "output": movie or PNG path, "frames":
+[first, last] (a clip) or "tiles": [[frame, label], ...] (a sheet), "setup": keywords of
 hyojo.api.setup_render, used only when the scene has no camera yet}. Prints progress lines
 (core.background_job); exit 0 done, 2 an error (its line on stderr).
 """
@@ -46,7 +48,12 @@ def run(job):
     bpy.context.view_layer.objects.active = obj
     if scene.camera is None and job.get("setup") is not None:
         api.setup_render(scene, obj, **job["setup"])
-    render.render_movie(scene, job["output"], *job["frames"], progress=frame_lines(), atomic=False)
+    if job.get("kind", "clip") == "sheet":
+        tiles = job["tiles"]
+        render.contact_sheet(scene, [frame for frame, _ in tiles], job["output"], labels=[t for _, t in tiles],
+                             progress=frame_lines())
+    else:
+        render.render_movie(scene, job["output"], *job["frames"], progress=frame_lines(), atomic=False)
 
 
 def main():

@@ -1,7 +1,12 @@
-"""The Render operators: the preset set up on a face with speech, and a contact sheet of it."""
+"""The Render operators: the preset set up on a face with speech, and a contact sheet of it,
+rendered in a separate Blender so that the scene (its stamp settings included) is as it was."""
+import os
+
 import pytest
 
 bpy = pytest.importorskip("bpy")
+
+from blender_scene import scene_settings  # noqa: E402
 
 
 @pytest.fixture
@@ -20,8 +25,11 @@ def test_render_section_sets_up_and_renders_a_contact_sheet(face, tmp_path):
     assert bpy.context.scene.camera.name == "Hyojo camera"
     assert {"Hyojo key", "Hyojo fill", "Hyojo rim"} <= {o.name for o in bpy.data.objects}
     assert face.data.materials[0].name == "Hyojo skin"
+    before = scene_settings(bpy.context.scene, face)
     assert bpy.ops.hyojo.render_contact_sheet() == {"FINISHED"}
     assert (tmp_path / "sheet.png").stat().st_size > 1000
+    assert scene_settings(bpy.context.scene, face) == before
+    assert sorted(os.listdir(tmp_path)) == ["sheet.png"]
 
 
 def test_the_contact_sheet_has_a_labelled_tile_per_mora_and_no_black_padding(face, tmp_path):

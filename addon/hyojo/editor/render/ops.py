@@ -3,7 +3,6 @@ export the face and its speech as glTF."""
 import bpy
 
 from ... import api
-from ...core.progress import RenderProgress
 from ..common import FaceOperator, Progress, report_failure
 
 
@@ -12,20 +11,6 @@ def _render_settings(context):
     s = context.scene.hyojo_render
     return dict(view=s.view, engine=s.engine, resolution=(s.resolution_x, s.resolution_y),
                 fps=context.scene.render.fps, samples=s.samples, captions=s.captions)
-
-
-def _frames_progress(progress, what):
-    """A progress(done, total) of frames that drives Blender's progress bar and status text."""
-    counter = {}
-
-    def frames(done, total):
-        if "line" not in counter or done == 0:  # a render starts: its clock starts
-            counter.update(line=RenderProgress(total))
-        line = counter["line"]
-        while line.done < done:
-            line.frame_done()
-        progress(line.fraction, "%s %s" % (what, line.text()))
-    return frames
 
 
 def _report_parts(operator, obj):
@@ -54,27 +39,31 @@ POLL_SECONDS = 0.25
 
 
 def _start_clip(context):
-    """The background render of the Render section's clip (hyojo.api.ClipRender)."""
+    """The background render of the Render section's clip (hyojo.api.BackgroundRender)."""
     s = context.scene.hyojo_render
     frames = api.clip_frames(context.scene, context.active_object, s.clip_range, (s.clip_first, s.clip_last))
     return api.start_render_clip(context.scene, context.active_object, s.movie_path, frames,
                                  setup=_render_settings(context))
 
 
-class HYOJO_OT_render_clip(FaceOperator):
-    """Render the clip to an MP4 in a separate Blender (your scene is not changed): progress below, Esc or Cancel stops it"""
-    bl_idname = "hyojo.render_clip"
-    bl_label = "Render Clip"
+class _BackgroundRenderOperator(FaceOperator):
+    """A render in a separate Blender (your scene is not changed): in a window a modal operator that
+    shows its progress in the panel and stops on Esc or Cancel; without one (a script, blender -b)
+    it renders and waits."""
+    what = "render"  # the status text's name of it
 
     @classmethod
     def poll(cls, context):
         return super().poll(context) and not context.window_manager.hyojo_render_job.running
 
+    def start(self, context):
+        """The hyojo.api.BackgroundRender of what this operator renders."""
+        raise NotImplementedError
+
     def execute(self, context):
-        """Without a window (a script, blender -b): renders and waits, with the progress bar."""
-        progress = Progress(context, "Hyojo: clip")
+        progress = Progress(context, "Hyojo: %s" % self.what)
         try:
-            path = _start_clip(context).wait(progress)
+            path = self.start(context).wait(progress)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         finally:
@@ -86,7 +75,7 @@ class HYOJO_OT_render_clip(FaceOperator):
         if context.window is None:
             return self.execute(context)
         try:
-            self._clip = _start_clip(context)
+            self._render = self.start(context)
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         state = context.window_manager.hyojo_render_job
@@ -98,20 +87,20 @@ class HYOJO_OT_render_clip(FaceOperator):
     def modal(self, context, event):
         state = context.window_manager.hyojo_render_job
         if event.type == "ESC" or state.cancel:
-            self._clip.cancel()
+            self._render.cancel()
             self._end(context)
-            self.report({"WARNING"}, "Render Clip cancelled; no movie written")
+            self.report({"WARNING"}, "%s cancelled; nothing written" % self.bl_label)
             return {"CANCELLED"}
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
-        job = self._clip.job
+        job = self._render.job
         state.progress, state.status = job.fraction, job.text
         _redraw(context)
-        if self._clip.poll() is None:
+        if self._render.poll() is None:
             return {"PASS_THROUGH"}
         self._end(context)
         try:
-            path = self._clip.finish()
+            path = self._render.finish()
         except Exception as error:  # noqa: BLE001
             return report_failure(self, error)
         self.report({"INFO"}, "Wrote %s" % path)
@@ -122,6 +111,16 @@ class HYOJO_OT_render_clip(FaceOperator):
         state = context.window_manager.hyojo_render_job
         state.running, state.cancel, state.status = False, False, ""
         _redraw(context)
+
+
+class HYOJO_OT_render_clip(_BackgroundRenderOperator):
+    """Render the clip to an MP4 in a separate Blender (your scene is not changed): progress below, Esc or Cancel stops it"""
+    bl_idname = "hyojo.render_clip"
+    bl_label = "Render Clip"
+    what = "clip"
+
+    def start(self, context):
+        return _start_clip(context)
 
 
 def _redraw(context):
@@ -144,24 +143,15 @@ class HYOJO_OT_cancel_render(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class HYOJO_OT_render_contact_sheet(FaceOperator):
-    """Render one tile per mouth target of the speech and tile them into a PNG"""
+class HYOJO_OT_render_contact_sheet(_BackgroundRenderOperator):
+    """Render one labelled tile per spoken mora into a PNG in a separate Blender (your scene is not changed): progress below, Esc or Cancel stops it"""
     bl_idname = "hyojo.render_contact_sheet"
     bl_label = "Render Contact Sheet"
+    what = "contact sheet"
 
-    def execute(self, context):
-        progress = Progress(context, "Hyojo: contact sheet")
-        try:
-            path, tiles, _grid = api.render_contact_sheet(context.scene, context.active_object,
-                                                          context.scene.hyojo_render.sheet_path,
-                                                          progress=_frames_progress(progress, "tile"),
-                                                          **_render_settings(context))
-        except Exception as error:  # noqa: BLE001
-            return report_failure(self, error)
-        finally:
-            progress.end()
-        self.report({"INFO"}, "Wrote %s (%d tiles)" % (path, tiles))
-        return {"FINISHED"}
+    def start(self, context):
+        return api.start_render_contact_sheet(context.scene, context.active_object,
+                                              context.scene.hyojo_render.sheet_path, setup=_render_settings(context))
 
 
 class HYOJO_OT_export_gltf(FaceOperator):
