@@ -191,12 +191,15 @@ def _cells(layout, width):
     return [UNIT if f else share for f in fixed]
 
 
+from hyojo.editor.common import HINTED_GLYPHS as HINTING_MARGIN  # noqa: E402  (the panels' own wrapping margin)
+
+
 def text_width(text):
-    """The text's width in pixels in Blender's UI font at UI scale 1."""
+    """The width the text needs in pixels in Blender's UI font at UI scale 1 (HINTING_MARGIN included)."""
     import blf
     points = bpy.context.preferences.ui_styles[0].widget.points
     blf.size(0, points)
-    return blf.dimensions(0, text)[0]
+    return HINTING_MARGIN * blf.dimensions(0, text)[0]
 
 
 def hyojo_panels():

@@ -51,6 +51,9 @@ class SidebarPanel:
 SIDEBAR_CHROME = 57
 DEFAULT_SIDEBAR_WIDTH = 229
 BOX_AND_ICON = 12 + 25
+# The UI draws hinted glyphs, which can be wider than blf measures them ("Method:" measures 40
+# pixels and is cut where "Mxxxxx:", 42, fits): lines are wrapped with this much room to spare.
+HINTED_GLYPHS = 1.1
 
 
 def draw_wrapped(layout, context, text, icon="NONE"):
@@ -64,7 +67,7 @@ def draw_wrapped(layout, context, text, icon="NONE"):
     box = layout.box()
     column = box.column(align=True)
     for k, line in enumerate(wrap_to_width(bpy.app.translations.pgettext_iface(text), width,
-                                           lambda t: blf.dimensions(0, t)[0])):
+                                           lambda t: HINTED_GLYPHS * blf.dimensions(0, t)[0])):
         column.label(text=line, icon=icon if k == 0 else "BLANK1", translate=False)
     return box
 

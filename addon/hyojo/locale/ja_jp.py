@@ -63,7 +63,7 @@ JA_JP = {
     "Text": "テキスト",
     "Rate": "話速",
     "Ease In/Out": "緩急",
-    "Baked": "毎フレーム",
+    "Baked": "ベイク",
     "Blinks": "まばたき",
     "As Spelled": "表記どおり",
     "After the Last": "前の発話の後",

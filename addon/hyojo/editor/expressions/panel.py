@@ -1,7 +1,7 @@
 """Sidebar section Expressions: target face, naming, live strength sliders."""
 import bpy
 
-from ..common import SidebarPanel, draw_errors, draw_wrapped
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 from ...blender import shape_keys
 from ...core.expressions import LEARNT_EXPRESSIONS
@@ -18,7 +18,7 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
             draw_wrapped(layout, context, "Select the neutral face mesh", "INFO")
             return
         layout.label(text=obj.name, icon="MESH_DATA")
-        layout.prop(obj.hyojo, "naming")
+        labelled(layout, obj.hyojo, "naming")
         layout.operator("hyojo.add_expression_keys", icon="SHAPEKEY_DATA")
         names = shape_keys.hyojo_key_names(obj)
         if names:

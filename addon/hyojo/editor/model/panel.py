@@ -25,7 +25,7 @@ class HYOJO_PT_model(SidebarPanel, bpy.types.Panel):
         s = settings(context)
         layout = self.layout
         labelled(layout, s, "model_path")
-        layout.prop(s, "method")
+        labelled(layout, s, "method")
         # one number a row: side by side their names are cut ("Compo")
         col = layout.column(align=True)
         col.prop(s, "components")

@@ -36,9 +36,9 @@ class HYOJO_PT_render(SidebarPanel, bpy.types.Panel):
         labelled(layout, s, "movie_path")
         labelled(layout, s, "clip_range")
         if s.clip_range == "CHOSEN":
-            row = layout.row(align=True)
-            row.prop(s, "clip_first")
-            row.prop(s, "clip_last")
+            col = layout.column(align=True)
+            col.prop(s, "clip_first")
+            col.prop(s, "clip_last")
         job = context.window_manager.hyojo_render_job
         if job.running:
             layout.prop(job, "progress", text="Rendering", slider=True)
