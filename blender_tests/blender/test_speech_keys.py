@@ -132,6 +132,26 @@ def test_speech_blinks_with_the_face_packs_lids_unless_asked_not_to(keyed_face):
     assert "hyojo_blink" not in {fc.data_path.split('"')[1] for fc in bpy.data.actions[still["action"]].fcurves}
 
 
+def test_baked_speech_blinks_too(keyed_face):
+    """The exact-shape bake (a shape key per frame, for the curved RBF path) keys the lids beside
+    them in the same Action, the same blinks as the editable keys of that utterance would have."""
+    import hyojo.api as api
+    model = api.load_model(bpy.context.scene.hyojo.model_path)
+    line = "きょうはとてもいいてんきですね"
+    baked = api.animate_text(keyed_face, line, start_frame=8500, bake=True, model=model)
+    fcurves = {fc.data_path.split('"')[1]: fc for fc in bpy.data.actions[baked["action"]].fcurves}
+    assert sum(name.startswith("hyojo_bake:") for name in fcurves) > 20 and "hyojo_blink" in fcurves
+    frames = np.arange(0, baked["end_frame"] - 8500 + 1)
+    blink = np.array([fcurves["hyojo_blink"].evaluate(f) for f in frames])
+    assert blink.max() == pytest.approx(1.0) and blink[0] == 0 and blink[-1] == 0
+    assert np.abs(np.diff(blink)).max() <= MAX_STEP + 1e-5
+    editable = api.animate_text(keyed_face, line, start_frame=8500)   # replaces the baked utterance
+    same = {fc.data_path.split('"')[1]: fc for fc in bpy.data.actions[editable["action"]].fcurves}["hyojo_blink"]
+    np.testing.assert_allclose([same.evaluate(f) for f in frames], blink, atol=1e-6)
+    still = api.animate_text(keyed_face, line, start_frame=8500, bake=True, model=model, blinks=False)
+    assert "hyojo_blink" not in {fc.data_path.split('"')[1] for fc in bpy.data.actions[still["action"]].fcurves}
+
+
 def _strip(track, name, start, length, tagged):
     from hyojo.blender import speech_keys
     from hyojo.blender.compat import key_action

@@ -49,21 +49,29 @@ def _editable_keys(track, easing, a, per_frame, smile=0.0):
     return channel_keys(track, easing or "sigmoid", a)
 
 
-def _with_blinks(obj, names, track, keys, start_frame, blinks, naming):
-    """(key names, per-frame weights, editable keys) with the blink channel added when `blinks` and
-    obj has Hyojo's blink key; each utterance blinks its own way (seeded by its start frame)."""
+def _blink_channel(obj, names, track, start_frame, blinks, naming):
+    """(blink key's name, its per-frame weights, its editable keys) over the track's frames when
+    `blinks` and obj has Hyojo's blink key, else None; each utterance blinks its own way (seeded by
+    its start frame)."""
     from ..core.naming import blink_key_name
     from ..core.speech import blinks as lids
     from ..core.speech.mouth_plan import CHANNELS
     preset = naming or next((p for p, n in PRESETS.items() if [n[c] for c in CHANNELS] == names), "hyojo")
     name = blink_key_name(preset)
     if not blinks or name not in shape_keys.hyojo_key_names(obj):
-        return names, track.weights, keys
+        return None
     fps, seed = _scene_fps(), int(start_frame)
-    weights = np.column_stack([track.weights, lids.blink_weights(track.frames - track.frames[0], fps, seed)])
-    if keys is not None:
-        keys = keys + [lids.blink_keys(len(track.frames), fps, seed)]
-    return names + [name], weights, keys
+    return (name, lids.blink_weights(track.frames - track.frames[0], fps, seed),
+            lids.blink_keys(len(track.frames), fps, seed))
+
+
+def _with_blinks(obj, names, track, keys, start_frame, blinks, naming):
+    """(key names, per-frame weights, editable keys) with the blink channel added (_blink_channel)."""
+    blink = _blink_channel(obj, names, track, start_frame, blinks, naming)
+    if blink is None:
+        return names, track.weights, keys
+    name, weights, lid_keys = blink
+    return names + [name], np.column_stack([track.weights, weights]), None if keys is None else keys + [lid_keys]
 
 
 def next_start_frame(obj):
@@ -92,8 +100,9 @@ def animate_timeline(obj, timeline, start_frame=1, label="speech", easing="sigmo
     if bake:
         if model is None:
             raise HyojoError("baked speech needs the model: pass model=hyojo.api.load_model(path)")
+        blink = _blink_channel(obj, names, track, start_frame, blinks, naming)  # the lids keyed beside the shapes
         strip = speech_keys.key_baked(obj, track.frames, bake_shapes(obj, model, track, strengths), start_frame,
-                                      label)
+                                      label, extra_keys=[(blink[0], blink[2])] if blink else ())
     else:
         names, weights, keys = _with_blinks(obj, names, track, _editable_keys(track, easing, a, per_frame, smile),
                                             start_frame, blinks, naming)

@@ -194,10 +194,11 @@ def next_start_frame(key, gap_frames, default):
     return default if spoken is None else spoken[1] + 1 + int(gap_frames)
 
 
-def key_baked(obj, frames, shapes, start_frame, label):
+def key_baked(obj, frames, shapes, start_frame, label, extra_keys=()):
     """Baked speech: one shape key per frame (offsets `shapes` (n, N, 3) from the Basis), each at
     value 1 on its own frame only, in one Action placed as an NLA strip. Exact per-frame shapes,
-    e.g. for the curved RBF transfer path, at the cost of a key per frame."""
+    e.g. for the curved RBF transfer path, at the cost of a key per frame. `extra_keys`: (key name,
+    core ChannelKeys) of other keys the utterance moves, e.g. the blink, keyed in the same Action."""
     from . import shape_keys
     key = obj.data.shape_keys
     basis = shape_keys.basis_positions(obj)
@@ -213,6 +214,9 @@ def key_baked(obj, frames, shapes, start_frame, label):
         block.data.foreach_set("co", (basis + shape).ravel())
         block.value = 0.0
         write_linear_keys(fcurves, block.name, [frame - 1, frame, frame + 1], [0.0, 1.0, 0.0])
+    for name, keys in extra_keys:
+        write_bezier_keys(fcurves, name, keys)
+        key.key_blocks[name].value = 0.0   # outside utterances it rests
     ad = key.animation_data or key.animation_data_create()
     track = next((t for t in ad.nla_tracks if t.name == TRACK_NAME + " (baked)"), None) or ad.nla_tracks.new()
     track.name = TRACK_NAME + " (baked)"
