@@ -16,7 +16,7 @@ def report_failure(operator, error):
         message = str(error)
         wm.hyojo_last_error = message
     else:
-        message = "%s: %s (Hyojo > Error details shows the traceback)" % (type(error).__name__, error)
+        message = "%s: %s (Error Details, in the sidebar beside it, shows the traceback)" % (type(error).__name__, error)
         wm.hyojo_last_error = traceback.format_exc()
     operator.report({"ERROR"}, message)
     return {"CANCELLED"}
