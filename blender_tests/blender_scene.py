@@ -70,6 +70,22 @@ def face_object(mesh_db, name="face", remesh=False):
     return obj
 
 
+def keyed_sphere():
+    """A UV sphere with Hyojo's (empty) expression keys, active in a new empty scene: what the
+    panels and the speech keys need, without building a model."""
+    import bpy
+    from hyojo.blender.shape_keys import TAG
+    from hyojo.core.expressions import LEARNT_EXPRESSIONS
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    obj = bpy.context.active_object
+    obj.shape_key_add(name="Basis")
+    for name in LEARNT_EXPRESSIONS:
+        obj.shape_key_add(name=name, from_mix=False)
+    obj.data.shape_keys[TAG] = list(LEARNT_EXPRESSIONS)
+    return obj
+
+
 def key_positions(obj, name):
     block = obj.data.shape_keys.key_blocks[name]
     co = np.empty(3 * len(block.data), np.float32)
@@ -113,4 +129,11 @@ def scene_settings(scene, obj):
             "materials": [m.name if m else None for m in obj.data.materials],
             "objects": sorted(o.name for o in bpy.data.objects),
             "collections": sorted(c.name for c in bpy.data.collections),
-            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty}
+            "actions": sorted(a.name for a in bpy.data.actions), "dirty": bpy.data.is_dirty,
+            "stamp": {p.identifier: _plain(getattr(r, p.identifier)) for p in r.bl_rna.properties
+                      if p.identifier.startswith(("use_stamp", "stamp_"))}}   # a contact sheet's labels use them
+
+
+def _plain(value):
+    """An RNA value comparable after the fact (a colour array as a tuple)."""
+    return value if isinstance(value, (bool, int, float, str)) else tuple(value)

@@ -8,13 +8,15 @@ from ..core.errors import HyojoError
 
 
 def report_failure(operator, error):
-    """Report an error in the status bar; keep the traceback for the details dialog."""
+    """Report an error in the status bar; keep the traceback for the details dialog, and the section
+    of the operator that failed, whose panel shows the error."""
     wm = bpy.context.window_manager
+    wm.hyojo_last_error_section = section_of(type(operator).__module__)
     if isinstance(error, HyojoError):
         message = str(error)
         wm.hyojo_last_error = message
     else:
-        message = "%s: %s (Hyojo > Error details shows the traceback)" % (type(error).__name__, error)
+        message = "%s: %s (Error Details, in the sidebar beside it, shows the traceback)" % (type(error).__name__, error)
         wm.hyojo_last_error = traceback.format_exc()
     operator.report({"ERROR"}, message)
     return {"CANCELLED"}
@@ -44,6 +46,53 @@ class SidebarPanel:
     bl_category = "Hyojo"
 
 
+# The sidebar's width less its tabs and the panel's margins (229 - 172 pixels at UI scale 1, measured in
+# Blender 3.4); a box takes 12 more, a label's icon 25.
+SIDEBAR_CHROME = 57
+DEFAULT_SIDEBAR_WIDTH = 229
+BOX_AND_ICON = 12 + 25
+# The UI draws hinted glyphs, which can be wider than blf measures them ("Method:" measures 40
+# pixels and is cut where "Mxxxxx:", 42, fits): lines are wrapped with this much room to spare.
+HINTED_GLYPHS = 1.1
+
+
+def draw_wrapped(layout, context, text, icon="NONE"):
+    """A message as lines that each fit the sidebar's width (a label shows one line and cuts the rest
+    off), in a box; the first line carries the icon, the others are indented to match."""
+    import blf
+    scale = context.preferences.view.ui_scale
+    region = getattr(context, "region", None)
+    width = (region.width if region is not None else DEFAULT_SIDEBAR_WIDTH * scale) - (SIDEBAR_CHROME + BOX_AND_ICON) * scale
+    blf.size(0, context.preferences.ui_styles[0].widget.points * scale)
+    box = layout.box()
+    column = box.column(align=True)
+    for k, line in enumerate(wrap_to_width(bpy.app.translations.pgettext_iface(text), width,
+                                           lambda t: HINTED_GLYPHS * blf.dimensions(0, t)[0])):
+        column.label(text=line, icon=icon if k == 0 else "BLANK1", translate=False)
+    return box
+
+
+def wrap_to_width(text, width, measure):
+    """Lines of at most `width` as `measure` says, broken at spaces, or anywhere in a word that has
+    no room of its own (Japanese has no spaces)."""
+    lines = []
+    for paragraph in text.splitlines() or [""]:
+        line = ""
+        for char in paragraph:
+            if measure(line + char) <= width or not line:
+                line += char
+                continue
+            cut = line.rfind(" ")
+            if char == " " or cut <= 0:
+                lines.append(line.rstrip())
+                line = "" if char == " " else char
+            else:
+                lines.append(line[:cut])
+                line = line[cut + 1:] + char
+        lines.append(line)
+    return lines
+
+
 def labelled(layout, data, prop):
     """A field under its own label: at the sidebar's default width a label beside a field has
     about 45 pixels and cuts off longer words ("Fram...", "テキ...")."""
@@ -51,6 +100,36 @@ def labelled(layout, data, prop):
     column.label(text=data.bl_rna.properties[prop].name)
     column.prop(data, prop, text="")
     return column
+
+
+def section_of(module_name):
+    """The sidebar section a module of editor/ belongs to: hyojo.editor.model.ops -> "model"."""
+    return module_name.split(".")[-2]
+
+
+def draw_errors(layout, context, module_name):
+    """The last error, in the panel of the step that failed (module_name: the panel's __name__): its
+    message wrapped to the sidebar, Error Details for the whole of it, and a button to dismiss it."""
+    wm = context.window_manager
+    if not wm.hyojo_last_error or wm.hyojo_last_error_section != section_of(module_name):
+        return
+    lines = [line for line in wm.hyojo_last_error.splitlines() if line.strip()]
+    # a traceback's last line says what went wrong; a Hyojo error's first line does
+    message = lines[-1] if lines[0].startswith("Traceback") else lines[0]
+    box = draw_wrapped(layout, context, message, "ERROR")
+    row = box.row(align=True)
+    row.operator("hyojo.show_error_details", icon="TEXT")
+    row.operator("hyojo.dismiss_error", text="", icon="X")
+
+
+class HYOJO_OT_dismiss_error(bpy.types.Operator):
+    """Hide the last error's box (Error Details still shows it until the next error)"""
+    bl_idname = "hyojo.dismiss_error"
+    bl_label = "Dismiss Error"
+
+    def execute(self, context):
+        context.window_manager.hyojo_last_error_section = ""
+        return {"FINISHED"}
 
 
 class Progress:

@@ -1,7 +1,7 @@
 """Sidebar section Expressions: target face, naming, live strength sliders."""
 import bpy
 
-from ..common import SidebarPanel
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 from ...blender import shape_keys
 from ...core.expressions import LEARNT_EXPRESSIONS
@@ -15,10 +15,10 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         obj = context.active_object
         if obj is None or obj.type != "MESH":
-            layout.label(text="Select the neutral face mesh", icon="INFO")
+            draw_wrapped(layout, context, "Select the neutral face mesh", "INFO")
             return
         layout.label(text=obj.name, icon="MESH_DATA")
-        layout.prop(obj.hyojo, "naming")
+        labelled(layout, obj.hyojo, "naming")
         layout.operator("hyojo.add_expression_keys", icon="SHAPEKEY_DATA")
         names = shape_keys.hyojo_key_names(obj)
         if names:
@@ -26,3 +26,6 @@ class HYOJO_PT_expressions(SidebarPanel, bpy.types.Panel):
             for e in LEARNT_EXPRESSIONS:
                 col.prop(obj.hyojo, "strength_" + e)
             layout.operator("hyojo.remove_expression_keys", icon="X")
+        if context.scene.hyojo.model_error:  # a strength slider's, shown beside the sliders
+            draw_wrapped(layout, context, context.scene.hyojo.model_error, "ERROR")
+        draw_errors(layout, context, __name__)

@@ -6,7 +6,8 @@ import bpy
 
 from ...blender.landmarks import landmark_empties
 from ...core.fit.landmark_names import LABELS, PLACED_LANDMARKS, label
-from ..common import SidebarPanel
+from ..common import SidebarPanel, draw_errors, draw_wrapped
+from ..database.ops import LANDMARKS_FILE, SOURCE
 from .property_group import settings
 
 PICTURE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "data",
@@ -41,15 +42,13 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
         layout = self.layout
         obj = context.active_object
         if obj is None or obj.type != "MESH":
-            layout.label(text="Select the face mesh", icon="INFO")
+            draw_wrapped(layout, context, "Select the face mesh", "INFO")
             return
         from ... import api
         layout.operator("hyojo.auto_landmarks", icon="SHADERFX")
         warning = api.landmark_warning(obj)
         if warning:
-            box = layout.box()
-            for k, line in enumerate(_wrapped(warning, 38)):
-                box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+            draw_wrapped(layout, context, warning, "ERROR")
         empties = landmark_empties(obj)
         s = settings(obj)
         layout.operator("hyojo.snap_landmarks", icon="SNAP_FACE")
@@ -72,19 +71,11 @@ class HYOJO_PT_landmarks(SidebarPanel, bpy.types.Panel):
             if others:
                 col.label(text="and %d more" % len(others))
             layout.operator_menu_enum("hyojo.snap_landmark_menu", "landmark", text="Place on Selected Vertex")
+            if SOURCE in obj or LANDMARKS_FILE in obj:  # a database mesh: its landmarks file is rewritten
+                layout.operator("hyojo.save_landmarks", icon="FILE_TICK")
         else:
             layout.label(text="No landmarks yet", icon="INFO")
-
-
-def _wrapped(text, width):
-    words, lines, line = text.split(), [], ""
-    for word in words:
-        if line and len(line) + 1 + len(word) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = (line + " " + word).strip()
-    return lines + [line] if line else lines
+        draw_errors(layout, context, __name__)
 
 
 class HYOJO_OT_select_landmark(bpy.types.Operator):

@@ -2,7 +2,7 @@
 import bpy
 
 from ... import api
-from ..common import SidebarPanel, labelled
+from ..common import SidebarPanel, draw_errors, draw_wrapped, labelled
 
 iface_ = bpy.app.translations.pgettext_iface
 
@@ -20,9 +20,9 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         if s.source == "TEXT":
             layout.prop(s, "rate")
         elif s.source == "ESPEAK":
-            row = layout.row(align=True)
-            row.prop(s, "voice_rate")
-            row.prop(s, "voice_pitch")
+            col = layout.column(align=True)  # one number a row: side by side "Voice Rate" is cut
+            col.prop(s, "voice_rate")
+            col.prop(s, "voice_pitch")
         elif s.source != "RECORDING":
             labelled(layout, s, "timing_file")
         if s.source != "SCRIPT":
@@ -37,11 +37,11 @@ class HYOJO_PT_animate(SidebarPanel, bpy.types.Panel):
         row = layout.row()
         row.prop(s, "blinks")
         row.prop(s, "baked")
+        layout.prop(s, "markers")
         if s.source in ("TEXT", "ESPEAK", "RECORDING", "SCRIPT"):
             layout.prop(s, "spelling")
         layout.operator("hyojo.animate_speech", icon="PLAY_SOUND")
         if s.reading_warnings:
             # words read by a fallback (or skipped): the user may want to write them in kana
-            box = layout.box()
-            for line in s.reading_warnings.splitlines():
-                box.label(text=line, icon="ERROR")
+            draw_wrapped(layout, context, s.reading_warnings, "ERROR")
+        draw_errors(layout, context, __name__)
