@@ -18,6 +18,7 @@ from bench_common import best_of, make_face_db, write_docs_section  # noqa: E402
 import hyojo  # noqa: E402
 import hyojo.api as api  # noqa: E402
 from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
+from hyojo.core.fit import face_fit  # noqa: E402
 from hyojo.core.model.database import load_database, read_landmarks_json  # noqa: E402
 from hyojo.core.model.model import build_model  # noqa: E402
 
@@ -46,6 +47,7 @@ def main():
     api.add_expression_shape_keys(obj, model, landmarks=landmarks)
     register_seconds = time.perf_counter() - t
     n = len(obj.data.vertices)
+    fit_seconds, fit_keys = fit_against_full_schedule(obj, model, landmarks)
 
     state = {"q": 1.0}
 
@@ -85,11 +87,32 @@ def main():
         "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"
         % (keying, keying / 10),
         "",
-        "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s." % register_seconds,
+        "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s (load average %.1f on "
+        "2 cores). The fit alone (registration and binding) with the artist's short ICP schedule: %.2f s, %.2fx "
+        "the same fit with a scan registration's full schedule (%.2f s); the keys of *a* differ from the full "
+        "schedule's by %.3f mm on average, %.2f mm at the 99th percentile."
+        % ((register_seconds, os.getloadavg()[0], fit_seconds[0], fit_seconds[0] / fit_seconds[1], fit_seconds[1])
+           + fit_keys),
     ]
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
         write_docs_section("blender bench", lines)
+
+
+def fit_against_full_schedule(obj, model, landmarks):
+    """Seconds of the face fit with FIT_SCHEDULE and with registration's full schedule (in that
+    order), and the mean and 99th percentile of their keys' difference (mm)."""
+    from hyojo.core.scan.units import MM_PER_UNIT
+    vertices = shape_keys.basis_positions(obj)
+    offsets, indices = mesh_arrays.polygons(obj.data)
+    seconds, fits = [], []
+    for schedule in (None, {}):
+        t = time.perf_counter()
+        fits.append(face_fit.bind_face(model, vertices, offsets, indices, landmarks, schedule=schedule))
+        seconds.append(time.perf_counter() - t)
+    quick, full = (fit.displacement(model, "a") for fit in fits)
+    difference = np.linalg.norm(quick - full, axis=1) * MM_PER_UNIT["cm"]
+    return seconds, (float(difference.mean()), float(np.percentile(difference, 99)))
 
 
 main()

@@ -1,5 +1,7 @@
 """Face fit inside Blender: the model's template put onto an artist's mesh, kept with the mesh,
 and one shape key per expression written through it."""
+import threading
+
 import numpy as np
 
 from ..blender import face_parts, mesh_arrays, shape_keys
@@ -74,7 +76,14 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     """One shape key per expression on `obj` (its Basis is the neutral). Replaces only keys Hyojo
     made; returns the key names. `strengths` (expression -> q) overrides `strength` per expression."""
     names = key_names(naming)
-    fit = fit_face(obj, model, landmarks, progress=progress)
+    # The blink needs the face pack: read it on another thread while the fit's factorisations keep
+    # one core busy, so a session's first keys do not wait for it afterwards.
+    reading = threading.Thread(target=_read_face_pack_quietly, daemon=True)
+    reading.start()
+    try:
+        fit = fit_face(obj, model, landmarks, progress=progress)
+    finally:
+        reading.join()
     strengths = strengths or {}
     displacements = {names[e]: fit.displacement(model, e, strengths.get(e, strength)) for e in model.expressions}
     blink = _blink(model)
@@ -87,6 +96,15 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     if face_parts.parts_of(obj) is not None:
         face_parts.add_face_parts(obj)  # its keys follow the new ones (names, strengths)
     return names
+
+
+def _read_face_pack_quietly():
+    """Loads (and caches) the face pack; a bad pack is left for _blink to report."""
+    from ..core.face_pack import load_face_pack
+    try:
+        load_face_pack()
+    except Exception:  # noqa: BLE001 -- reported by the call in _blink, on the calling thread
+        pass
 
 
 def _blink(model):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hyojo.core.errors import HyojoError
-from hyojo.core.fit.face_fit import FALLOFF_END, bind_face, inter_pupil_distance, similarity_fit, snapped_frame
+from hyojo.core.fit.face_fit import FALLOFF_END, FIT_SCHEDULE, bind_face, inter_pupil_distance, similarity_fit, snapped_frame
 from hyojo.core.model.model import build_model
 from hyojo.core.scan.registration import read_landmarks
 
@@ -114,7 +114,11 @@ def test_a_mesh_of_its_own_is_registered_and_bound_by_closest_points(model, face
     np.testing.assert_array_equal(binding.frame, np.eye(3))
     assert binding.report["mean_distance_mm"] < 1.0
     assert np.all((binding.falloff >= 0) & (binding.falloff <= 1))
-    assert binding.falloff[:n].mean() > 0.99 and not binding.falloff[n:].any()
+    # Every vertex the expression clearly moves follows the fit fully (the short schedule may leave
+    # the jaw's underside and the back of the head, which hardly move, farther from the fit).
+    size = np.linalg.norm(bind_face(model, vertices).displacement(model, "a"), axis=1)
+    moving = size > 0.1 * size.max()
+    assert binding.falloff[:n][moving].mean() > 0.99 and not binding.falloff[n:].any()
     assert HAT_LIFT_CM > 2 * FALLOFF_END * inter_pupil_distance(landmarks)
     # The face is the template's topology under another name, so the carried displacement must be the
     # one the template binding gives, and the hat must not move.
@@ -125,6 +129,25 @@ def test_a_mesh_of_its_own_is_registered_and_bound_by_closest_points(model, face
     error = np.linalg.norm(carried[:n] - direct, axis=1)
     assert error[moving].mean() < 0.1 * size[moving].mean(), (error[moving].mean(), size[moving].mean())
     assert not carried[n:].any()
+
+
+def test_the_artists_short_schedule_gives_the_full_registrations_keys(model, face, surface_binding):
+    """The fit the artist waits for (FIT_SCHEDULE) runs half the ICP's stages of a scan's
+    registration; its keys must still be the full schedule's, away from the parted lips."""
+    vertices, landmarks = face
+    mesh, quick = surface_binding
+    full = bind_face(model, *mesh, landmarks=landmarks, schedule={})
+    assert len(FIT_SCHEDULE["stiffness"]) < len(full_schedule_stiffness())
+    n = len(vertices)
+    difference = np.linalg.norm(quick.displacement(model, "a")[:n] - full.displacement(model, "a")[:n], axis=1) * MM_PER_CM
+    print("short vs full schedule, key a, mm: mean %.3f p99 %.3f max %.3f"
+          % (difference.mean(), np.percentile(difference, 99), difference.max()))
+    assert difference.mean() < 0.1 and np.percentile(difference, 99) < 0.5, difference.mean()
+
+
+def full_schedule_stiffness():
+    from hyojo import native
+    return native.load().NicpOptions().stiffness
 
 
 def test_binding_needs_landmarks_polygons_and_the_frame_points(model, face, mesh_db):

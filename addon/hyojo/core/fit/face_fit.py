@@ -26,6 +26,12 @@ FRAME_LANDMARKS = ("pupil_right", "pupil_left", "glabella", "subnasale")
 # A fitted rotation this close to an axis permutation is taken as that permutation: landmark noise
 # tilts a fit by a degree or so, while an artist's deliberate tilt is larger.
 SNAP_DEGREES = 2.0
+# The artist waits for this fit, so it runs half the stages of a scan's registration (three
+# stiffness stages, against six): each stage is a sparse factorisation. On the face the keys move
+# by 0.05 mm on average (docs/benchmarks.md); the jaw's underside and the back of the head, which
+# expressions hardly move, are followed less closely. An empty dict gives the registration's own schedule.
+FIT_SCHEDULE = {"stiffness": [50.0, 5.0, 1.0], "landmark_weight": [10.0, 2.0, 1.0],
+                "max_distance_mm": [10.0, 6.0, 4.0]}
 
 
 @dataclass
@@ -105,9 +111,10 @@ def inter_pupil_distance(landmarks, what="the face"):
 
 
 def bind_face(model, vertices, face_offsets=None, face_indices=None, landmarks: Optional[Dict[str, Sequence[float]]] = None,
-              progress=None):
+              progress=None, schedule=None):
     """Bind a face (its vertices in its own coordinates) to the model. Landmarks (name -> xyz in the
-    same coordinates) are required unless the face has the template's topology."""
+    same coordinates) are required unless the face has the template's topology. `schedule`: the
+    non-rigid ICP's NicpOptions fields (default FIT_SCHEDULE)."""
     vertices = np.ascontiguousarray(vertices, np.float32).reshape(-1, 3)
     if len(vertices) == model.vertex_count and not landmarks:
         s, r, _ = similarity_fit(model.template_vertices, vertices)
@@ -127,13 +134,15 @@ def bind_face(model, vertices, face_offsets=None, face_indices=None, landmarks: 
     # Register in the model's units: scale the face so its pupils are as far apart as the template's.
     to_model = inter_pupil_distance(template_landmarks, "the model's template") / inter_pupil_distance(landmarks)
     face_points = _landmark_array(landmarks, names, "the face") * to_model
+    lib = native.load()
+    options = lib.RegistrationOptions(template_units="cm", scan_units="cm")
+    options.nicp = lib.NicpOptions(**(FIT_SCHEDULE if schedule is None else schedule))
     result = native_call(
-        native.load().register_scan,
+        lib.register_scan,
         model.template_vertices, model.faces[0], model.faces[1], names,
         _landmark_array(template_landmarks, names, "the model's template"),
         vertices * to_model, np.asarray(face_offsets, np.int32), np.asarray(face_indices, np.int32), None,
-        names, face_points, native.load().RegistrationOptions(template_units="cm", scan_units="cm"),
-        progress=progress)
+        names, face_points, options, progress=progress)
     fitted = result["vertices"] / to_model
     matched = np.asarray(result["matched"], bool)
     s, r, _ = similarity_fit(model.template_vertices[matched] if matched.any() else model.template_vertices,
