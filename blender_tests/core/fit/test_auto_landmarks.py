@@ -11,6 +11,9 @@ from hyojo.core.sample.heads import clustered, pack_head, remeshed, subdivided
 from hyojo.core.scan.units import MM_PER_UNIT
 
 MEDIAN_MM = 3.0   # the bound on the median landmark error
+# What the fit gives on these heads (0.3-0.9 mm measured, docs/addon.md): a faster search for the
+# face's orientation or a shorter fit must not lose it.
+MEASURED_MEDIAN_MM = 1.2
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +36,8 @@ def test_landmarks_are_found_in_any_pose_and_size(pack, seed, log10_scale, kind)
     fit = place_landmarks(head.vertices, head.face_offsets, head.face_indices, pack)
     error = errors_mm(fit.landmarks, head, pack)
     assert set(fit.landmarks) == set(pack.landmark_names)
-    assert np.median(error) < MEDIAN_MM, error
+    print("%s head, scale 10^%g: median landmark error %.2f mm" % (kind, log10_scale[0], np.median(error)))
+    assert np.median(error) < min(MEDIAN_MM, MEASURED_MEDIAN_MM), error
     assert fit.scale == pytest.approx(head.scale, rel=0.1)
     assert fit.warning is None
 

@@ -30,11 +30,16 @@ from .face_fit import similarity_fit
 # The template's outer skin (face, head and neck): the mouth socket is inside the head and an
 # artist's mesh may lack it, so it takes part in neither the alignment nor the data term.
 OUTER_REGIONS = ("face", "head_and_neck")
-# Points each side of the ICP: a few hundred tell the 24 starts apart (nearest samples, by brute
-# force); a few thousand closest points on the surfaces then fix the best starts' pose.
+# Points each side of the ICP: a couple of hundred tell the 24 starts apart after a few steps
+# (nearest samples, by brute force; on 8 heads the right start ranked first or second after 4
+# steps on 200 points as after 12 on 600), the best few go on with more points, and a few thousand
+# closest points on the surfaces then fix the best starts' pose.
+SCORING_POINTS = 200
+SCORING_ITERATIONS = 4
+SCORED_CANDIDATES = 4
 CANDIDATE_POINTS = 600
+CANDIDATE_ITERATIONS = 8
 REFINE_POINTS = 2000
-CANDIDATE_ITERATIONS = 12
 REFINE_ITERATIONS = 8
 REFINED_CANDIDATES = 2
 # The worst share of matches in each direction is left out: hair, shoulders, eyeballs, a mouth
@@ -46,9 +51,10 @@ TRIM = 0.2
 WARN_BEND_MM = 4.0
 WARN_UNMATCHED = 0.3
 BEND_QUANTILE = 0.9
-# After the prior's fit, a short non-rigid ICP takes the fit onto the details the prior lacks;
-# the registration's full schedule (six stages) moved the landmarks by under 0.1 mm for twice the time.
-NICP_STIFFNESS = (20.0, 5.0, 2.0)
+# After the prior's fit, one stage of non-rigid ICP takes the fit onto the details the prior lacks.
+# Each stage is a sparse factorisation: on 4 heads, three stages (20, 5, 2) moved the median
+# landmark by 0.01-0.08 mm for twice the time, the registration's six by under 0.1 mm for four times.
+NICP_STIFFNESS = (2.0,)
 SEED = 0
 
 
@@ -184,19 +190,27 @@ def align_template(vertices, face_offsets, face_indices, pack=None, progress=Non
     mesh_centre, mesh_axes, mesh_size = _principal_frame(mesh_samples)
     template_centre, template_axes, template_size = _principal_frame(template_samples)
     s0 = mesh_size / template_size
-    few_t, few_m = template_samples[:CANDIDATE_POINTS], mesh_samples[:CANDIDATE_POINTS]
-    few_template, few_mesh = _Samples(few_t), _Samples(few_m)
-    tried = []
-    rotations = _axis_rotations()
-    for k, p in enumerate(rotations):
+    progress_done = 0.0
+    starts = []
+    for p in _axis_rotations():
         r0 = mesh_axes @ p @ template_axes.T
-        t0 = mesh_centre - s0 * r0 @ template_centre
-        tried.append(_similarity_icp(few_t, few_m, few_template, few_mesh, s0, r0, t0, CANDIDATE_ITERATIONS))
-        if progress:
-            progress(0.5 * (k + 1) / len(rotations), "finding the face's orientation")
-    tried.sort(key=lambda fit: fit[3])
+        starts.append((s0, r0, mesh_centre - s0 * r0 @ template_centre))
+    # Every start scored on few points, then the best few refined on more: the wrong orientations
+    # are centimetres off after a few steps, and the right one need not be found exactly yet.
+    for points, iterations, keep, share in ((SCORING_POINTS, SCORING_ITERATIONS, SCORED_CANDIDATES, 0.2),
+                                            (CANDIDATE_POINTS, CANDIDATE_ITERATIONS, REFINED_CANDIDATES, 0.3)):
+        few_t, few_m = template_samples[:points], mesh_samples[:points]
+        few_template, few_mesh = _Samples(few_t), _Samples(few_m)
+        tried = []
+        for k, (s, r, t) in enumerate(starts):
+            tried.append(_similarity_icp(few_t, few_m, few_template, few_mesh, s, r, t, iterations))
+            if progress:
+                progress(progress_done + share * (k + 1) / len(starts), "finding the face's orientation")
+        tried.sort(key=lambda fit: fit[3])
+        starts = [fit[:3] for fit in tried[:keep]]
+        progress_done += share
     best = None
-    for k, (s, r, t, _) in enumerate(tried[:REFINED_CANDIDATES]):
+    for k, (s, r, t) in enumerate(starts):
         # One way only: the template's surface is the same size whatever the mesh, while a search
         # structure over a 100k-vertex mesh would be rebuilt on every call.
         fit = _similarity_icp(template_samples, mesh_samples, template_surface, None, s, r, t, REFINE_ITERATIONS)
