@@ -8,6 +8,7 @@ from ..core.errors import HyojoError
 from ..core.fit.auto_landmarks import place_landmarks
 from ..core.fit.landmark_names import PLACED_LANDMARKS
 from ..core.fit.landmark_snap import snap_to_surface
+from ..core.fit.mirror_plane import midline_on_plane
 
 # A landmark empty's size, as a share of the mesh's bounding-box diagonal.
 LANDMARK_SIZE = 0.01
@@ -33,11 +34,11 @@ def auto_place_landmarks(obj, scene, progress=None):
     shown before keys are written). Nothing in the scene changes when it fails."""
     vertices, offsets, indices = _mesh_arrays(obj)
     found = place_landmarks(vertices, offsets, indices, progress=progress)
-    points = {n: found.landmarks[n] for n in PLACED_LANDMARKS}
+    points = midline_on_plane({n: found.landmarks[n] for n in PLACED_LANDMARKS}, found.mirror_centre,
+                              found.mirror_normal)
     diagonal = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
     set_landmarks(obj, points, LANDMARK_SIZE * diagonal, _collections(obj, scene))
-    # The template's mirror plane is x = 0 in its own frame.
-    store_symmetry(obj, found.translation, found.rotation[:, 0])
+    store_symmetry(obj, found.mirror_centre, found.mirror_normal)
     if found.warning:
         obj[WARNING_PROPERTY] = found.warning
     elif WARNING_PROPERTY in obj:

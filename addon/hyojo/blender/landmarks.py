@@ -78,12 +78,22 @@ def store_symmetry(obj, centre, normal):
 
 def mirrored(obj, location):
     """`location` (world) mirrored across obj's stored face plane, or None without one."""
+    return _across_plane(obj, location, 2.0)
+
+
+def on_mirror_plane(obj, location):
+    """`location` (world) moved straight onto obj's stored face plane, or None without one."""
+    return _across_plane(obj, location, 1.0)
+
+
+def _across_plane(obj, location, times):
+    """`location` moved `times` its distance from obj's stored face plane toward (and past) it."""
     plane = obj.get(SYMMETRY_PROPERTY)
     if plane is None:
         return None
     local = obj.matrix_world.inverted() @ location
     centre, normal = _vector(plane[:3]), _vector(plane[3:]).normalized()
-    return obj.matrix_world @ (local - 2.0 * (local - centre).dot(normal) * normal)
+    return obj.matrix_world @ (local - times * (local - centre).dot(normal) * normal)
 
 
 def _vector(values):

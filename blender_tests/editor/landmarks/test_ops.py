@@ -13,6 +13,7 @@ from blender_scene import artist_asset, face_object, true_landmarks  # noqa: E40
 MM_PER_M = 1000.0
 MEDIAN_MM = 3.0     # the issue's bounds: auto landmarks' median error ...
 KEYS_P95_MM = 0.5   # ... and keys against keys from the true landmarks
+MIRROR_PLANE_MM = 2.0   # how far a person's own face's middle may lie from its mirror plane
 
 
 def test_auto_place_then_generate_on_an_artist_asset(scene, mesh_db, mesh_db_dir):
@@ -30,6 +31,17 @@ def test_auto_place_then_generate_on_an_artist_asset(scene, mesh_db, mesh_db_dir
     errors = [MM_PER_M * np.linalg.norm(np.subtract(placed[n], truth[n])) for n in truth]
     assert np.median(errors) < MEDIAN_MM, errors
     assert api.landmark_warning(obj) is None
+    # The face's middle landmarks lie on the mirror plane Auto Place found, and that plane is the
+    # person's: the true ones are near it too.
+    from hyojo.blender.landmarks import SYMMETRY_PROPERTY
+    from hyojo.core.fit.landmark_names import MIDLINE
+    plane = np.array(obj[SYMMETRY_PROPERTY], float)
+    normal = plane[3:] / np.linalg.norm(plane[3:])
+    off_plane = [MM_PER_M * abs((np.array(placed[n]) - plane[:3]) @ normal) for n in MIDLINE]
+    truth_off_plane = [MM_PER_M * abs((np.array(truth[n]) - plane[:3]) @ normal) for n in MIDLINE]
+    print("middle landmarks off the mirror plane, mm: auto %s, true %s"
+          % (np.round(off_plane, 3).tolist(), np.round(truth_off_plane, 2).tolist()))
+    assert max(off_plane) < 1e-3 and max(truth_off_plane) < MIRROR_PLANE_MM, truth_off_plane
     assert bpy.ops.hyojo.add_expression_keys() == {"FINISHED"}
     # The same keys from the true landmarks, through the same fit.
     model = api.load_model(scene.hyojo.model_path)
@@ -71,6 +83,24 @@ def test_moving_a_landmark_moves_its_twin_unless_mirror_is_off(scene, mesh_db, m
     empties["lm36"].location = (-5.0, 3.0, 8.0)
     bpy.context.view_layer.update()
     assert np.allclose(landmarks_from_empties(obj)["lm45"], truth["lm45"], atol=1e-5)
+
+
+def test_a_landmark_of_the_face_middle_stays_on_its_plane_unless_mirror_is_off(scene, mesh_db, mesh_db_dir):
+    from hyojo.blender.landmarks import landmark_empties, landmarks_from_empties, set_landmarks, store_symmetry
+    from hyojo.core.fit.landmark_names import PLACED_LANDMARKS
+    obj = face_object(mesh_db)
+    truth = true_landmarks(mesh_db_dir)
+    set_landmarks(obj, {n: truth[n] for n in PLACED_LANDMARKS}, 0.1, [scene.collection])
+    store_symmetry(obj, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0])   # the corpus frame: x is the person's left
+    bpy.context.view_layer.update()
+    empties = landmark_empties(obj)
+    empties["lm30"].location = (0.7, -1.0, 12.5)              # the nose tip, dragged sideways and forward
+    bpy.context.view_layer.update()
+    assert np.allclose(landmarks_from_empties(obj)["lm30"], (0.0, -1.0, 12.5), atol=1e-5)
+    obj.hyojo_landmarks.mirror = False
+    empties["lm08"].location = (0.4, -9.0, 9.0)
+    bpy.context.view_layer.update()
+    assert np.allclose(landmarks_from_empties(obj)["lm08"], (0.4, -9.0, 9.0), atol=1e-5)
 
 
 def test_snap_to_surface_puts_every_landmark_on_the_mesh(scene, mesh_db):

@@ -51,10 +51,11 @@ TRIM = 0.2
 WARN_BEND_MM = 4.0
 WARN_UNMATCHED = 0.3
 BEND_QUANTILE = 0.9
-# After the prior's fit, one stage of non-rigid ICP takes the fit onto the details the prior lacks.
-# Each stage is a sparse factorisation: on 4 heads, three stages (20, 5, 2) moved the median
-# landmark by 0.01-0.08 mm for twice the time, the registration's six by under 0.1 mm for four times.
-NICP_STIFFNESS = (2.0,)
+# After the prior's fit, a short non-rigid ICP takes the fit onto the details the prior lacks;
+# the registration's full schedule (six stages) moved the landmarks by under 0.1 mm for twice the
+# time. One stage would halve this fit's time again, but on 4 heads it lost 0.03-0.08 mm of median
+# landmark error (0.6-0.9 mm) and on 8 a tenth of the keys' agreement.
+NICP_STIFFNESS = (20.0, 5.0, 2.0)
 SEED = 0
 
 
@@ -68,6 +69,11 @@ class AutoLandmarks:
     bend_mm: float                        # how far the ICP bent the prior's face (90th percentile)
     unmatched_fraction: float             # of the template's vertices, no mesh surface in reach
     fitted: np.ndarray = field(repr=False, default=None)  # (V, 3) fitted skin, mesh coordinates
+    # The face's mirror plane (a point on it and its unit normal, mesh coordinates): the template's
+    # x = 0 carried by a similarity fit of the template's face to the fitted one. (The alignment's
+    # own frame is not it: the prior's fit still moves the face by up to a centimetre.)
+    mirror_centre: np.ndarray = field(repr=False, default=None)
+    mirror_normal: np.ndarray = field(repr=False, default=None)
 
     @property
     def warning(self):
@@ -269,9 +275,12 @@ def place_landmarks(vertices, face_offsets, face_indices, pack=None, progress=No
     bend = _prior_bend(pack, fitted_template, np.asarray(result["shape_prior_weights"])) * MM_PER_UNIT[pack.units]
     fitted = s * fitted_template @ r.T + t
     report = result["report"]
+    face = slice(*pack.regions["face"])
+    _, mirror_rotation, mirror_centre = similarity_fit(skin[face], fitted[face])
     return AutoLandmarks(landmarks=pack.landmarks(fitted), scale=float(s), rotation=r, translation=t,
                          alignment_mm=residual * MM_PER_UNIT[pack.units], bend_mm=bend,
-                         unmatched_fraction=float(report["unmatched_fraction"]), fitted=fitted.astype(np.float32))
+                         unmatched_fraction=float(report["unmatched_fraction"]), fitted=fitted.astype(np.float32),
+                         mirror_centre=mirror_centre, mirror_normal=mirror_rotation[:, 0])
 
 
 def _prior_bend(pack, fitted, weights):

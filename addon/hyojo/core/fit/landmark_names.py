@@ -24,6 +24,9 @@ PLACED_LANDMARKS = tuple(LABELS)
 assert set(FRAME_LANDMARKS) <= set(PLACED_LANDMARKS)
 _PAIRS = (("pupil_right", "pupil_left"), ("lm36", "lm45"), ("lm39", "lm42"), ("lm48", "lm54"))
 TWINS = {**dict(_PAIRS), **{b: a for a, b in _PAIRS}}
+# Those without a twin lie on the face's mirror plane (the brows' middle, the nose, the lips' and
+# the chin's middle).
+MIDLINE = tuple(name for name in PLACED_LANDMARKS if name not in TWINS)
 PUPILS = ("pupil_right", "pupil_left")
 # Each pupil's eye corners: where a pupil goes when the mesh has no eyeball (an open socket).
 EYE_CORNERS = {"pupil_right": ("lm36", "lm39"), "pupil_left": ("lm42", "lm45")}

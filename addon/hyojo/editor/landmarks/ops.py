@@ -1,5 +1,6 @@
 """Landmark operators: Auto Place, Add Landmarks (rough, by the bounding box), Snap to Surface, one
-landmark onto the selected vertex; and the handler that mirrors a moved landmark onto its twin."""
+landmark onto the selected vertex; and the handler that mirrors a moved landmark onto its twin
+(or holds a landmark of the face's middle on its plane)."""
 import bpy
 import numpy as np
 
@@ -7,9 +8,10 @@ from ... import api
 from ...blender import mesh_arrays
 from ...api.landmarks import LANDMARK_SIZE
 from ...blender.landmarks import (WARNING_PROPERTY, add_landmark_empty, landmark_empties, landmark_name,
-                                  landmarks_from_empties, mirrored, moved_since_placed, remember_place)
+                                  landmarks_from_empties, mirrored, moved_since_placed, on_mirror_plane,
+                                  remember_place)
 from ...core.fit.face_fit import similarity_fit
-from ...core.fit.landmark_names import PLACED_LANDMARKS, TWINS
+from ...core.fit.landmark_names import MIDLINE, PLACED_LANDMARKS, TWINS
 from ..common import ObjectModeFaceOperator, Progress, report_failure
 
 
@@ -113,8 +115,9 @@ class HYOJO_OT_snap_landmark(bpy.types.Operator):
 
 @bpy.app.handlers.persistent
 def mirror_moved_landmarks(scene, depsgraph):
-    """After the artist moves a landmark, its twin goes to the mirrored place (unless its mesh's
-    Mirror is off); a moved landmark also retires Auto Place's warning, since the artist checked."""
+    """After the artist moves a landmark, its twin goes to the mirrored place, or, for a landmark on
+    the face's middle, it goes back onto the face's plane (unless its mesh's Mirror is off); a
+    moved landmark also retires Auto Place's warning, since the artist checked."""
     moved = []
     for update in depsgraph.updates:
         empty = getattr(update.id, "original", None)
@@ -126,8 +129,16 @@ def mirror_moved_landmarks(scene, depsgraph):
         remember_place(empty)
         if WARNING_PROPERTY in face:
             del face[WARNING_PROPERTY]
+        if not face.hyojo_landmarks.mirror:
+            continue
+        if landmark_name(empty) in MIDLINE:   # it has no twin: it stays on the face's plane
+            target = on_mirror_plane(face, empty.matrix_world.translation)
+            if target is not None:
+                empty.matrix_world.translation = target
+                remember_place(empty)
+            continue
         twin = landmark_empties(face).get(TWINS.get(landmark_name(empty)))
-        target = mirrored(face, empty.matrix_world.translation) if face.hyojo_landmarks.mirror else None
+        target = mirrored(face, empty.matrix_world.translation)
         if twin is not None and target is not None and twin not in moved:
             twin.matrix_world.translation = target
             remember_place(twin)
