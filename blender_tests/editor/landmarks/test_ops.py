@@ -67,15 +67,22 @@ def test_a_failed_auto_place_leaves_the_scene_as_it_was(scene):
     assert len(bpy.data.objects) == objects and not obj.children
 
 
-def test_moving_a_landmark_moves_its_twin_unless_mirror_is_off(scene, mesh_db, mesh_db_dir):
-    from hyojo.blender.landmarks import landmark_empties, landmarks_from_empties, set_landmarks, store_symmetry
+def face_with_true_landmarks(scene, mesh_db, mesh_db_dir):
+    """The held-out face with its true landmarks as empties and its mirror plane (x = 0); returns
+    (object, {name: empty}, truth)."""
+    from hyojo.blender.landmarks import landmark_empties, set_landmarks, store_symmetry
     from hyojo.core.fit.landmark_names import PLACED_LANDMARKS
     obj = face_object(mesh_db)
     truth = true_landmarks(mesh_db_dir)
     set_landmarks(obj, {n: truth[n] for n in PLACED_LANDMARKS}, 0.1, [scene.collection])
     store_symmetry(obj, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0])   # the corpus frame: x is the person's left
     bpy.context.view_layer.update()
-    empties = landmark_empties(obj)
+    return obj, landmark_empties(obj), truth
+
+
+def test_moving_a_landmark_moves_its_twin_unless_mirror_is_off(scene, mesh_db, mesh_db_dir):
+    from hyojo.blender.landmarks import landmarks_from_empties
+    obj, empties, truth = face_with_true_landmarks(scene, mesh_db, mesh_db_dir)
     empties["lm48"].location = (-3.0, -4.0, 10.0)             # the right mouth corner, moved by hand
     bpy.context.view_layer.update()
     assert np.allclose(landmarks_from_empties(obj)["lm54"], (3.0, -4.0, 10.0), atol=1e-5)
@@ -86,14 +93,8 @@ def test_moving_a_landmark_moves_its_twin_unless_mirror_is_off(scene, mesh_db, m
 
 
 def test_a_landmark_of_the_face_middle_stays_on_its_plane_unless_mirror_is_off(scene, mesh_db, mesh_db_dir):
-    from hyojo.blender.landmarks import landmark_empties, landmarks_from_empties, set_landmarks, store_symmetry
-    from hyojo.core.fit.landmark_names import PLACED_LANDMARKS
-    obj = face_object(mesh_db)
-    truth = true_landmarks(mesh_db_dir)
-    set_landmarks(obj, {n: truth[n] for n in PLACED_LANDMARKS}, 0.1, [scene.collection])
-    store_symmetry(obj, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0])   # the corpus frame: x is the person's left
-    bpy.context.view_layer.update()
-    empties = landmark_empties(obj)
+    from hyojo.blender.landmarks import landmarks_from_empties
+    obj, empties, truth = face_with_true_landmarks(scene, mesh_db, mesh_db_dir)
     empties["lm30"].location = (0.7, -1.0, 12.5)              # the nose tip, dragged sideways and forward
     bpy.context.view_layer.update()
     assert np.allclose(landmarks_from_empties(obj)["lm30"], (0.0, -1.0, 12.5), atol=1e-5)
