@@ -1,6 +1,7 @@
 // Surface transfer: points are bound to the closest point of the right triangle, values follow.
 #include <gtest/gtest.h>
 
+#include "hyojo/error.hpp"
 #include "hyojo/fit/face_fit.hpp"
 
 using namespace hyojo;
@@ -42,4 +43,30 @@ TEST(SurfaceTransfer, BindsToClosestPointAndCarriesValues) {
   apply_binding(b, falloff, field, out);
   EXPECT_NEAR(out(0, 2), 2.5f, 1e-5f);
   EXPECT_NEAR(out(2, 2), 0.5f * 4.f, 1e-5f);
+}
+
+TEST(SurfaceTransfer, AKeptIndexBindsAsTheOneOffCall) {
+  // A bent strip of triangles: the index, asked twice, answers as bind_to_surface does each time.
+  RowMatrixX3f strip(8, 3);
+  for (int i = 0; i < 4; ++i) {
+    strip.row(2 * i) << float(i), 0.f, 0.2f * float(i * i);
+    strip.row(2 * i + 1) << float(i), 1.f, 0.2f * float(i * i);
+  }
+  std::vector<int> offsets{0}, indices;
+  for (int i = 0; i < 3; ++i) {
+    indices.insert(indices.end(), {2 * i, 2 * i + 2, 2 * i + 1, 2 * i + 1, 2 * i + 2, 2 * i + 3});
+    offsets.push_back(static_cast<int>(indices.size()) - 3);
+    offsets.push_back(static_cast<int>(indices.size()));
+  }
+  const ClosestPointIndex index(strip, offsets, indices);
+  for (float lift : {0.3f, -0.7f}) {
+    RowMatrixX3f targets(3, 3);
+    targets << 0.4f, 0.3f, lift, 1.6f, 0.8f, 0.5f + lift, 2.5f, 0.5f, 1.2f + lift;
+    const SurfaceBinding kept = index.bind(targets);
+    const SurfaceBinding once = bind_to_surface(strip, offsets, indices, targets);
+    EXPECT_EQ(kept.vertices, once.vertices);
+    EXPECT_TRUE(kept.weights.isApprox(once.weights));
+    EXPECT_TRUE(kept.distance.isApprox(once.distance));
+  }
+  EXPECT_THROW(ClosestPointIndex(strip, {0}, {}), Error);
 }

@@ -8,28 +8,48 @@ namespace py = pybind11;
 using namespace hyojo;
 using namespace hyojo::bindings;
 
+namespace {
+
+std::vector<int> to_vector(const CArray<int>& a) { return std::vector<int>(a.data(), a.data() + a.size()); }
+
+// The targets' closest points on `index` as the dict Python reads (vertices, weights, distance).
+py::dict bind_targets(const ClosestPointIndex& index, const CArray<float>& targets, const py::object& target_normals) {
+  auto target = view_rows(targets, 3, "targets");
+  RowMatrixX3f normals(0, 3);
+  if (!target_normals.is_none()) normals = view_rows(target_normals.cast<CArray<float>>(), 3, "target_normals");
+  SurfaceBinding b;
+  {
+    py::gil_scoped_release release;
+    b = index.bind(target, normals);
+  }
+  const py::ssize_t n = b.vertices.rows();
+  py::dict out;
+  out["vertices"] = to_numpy(std::move(b.vertices), {n, 3});
+  out["weights"] = to_numpy(std::move(b.weights), {n, 3});
+  out["distance"] = to_numpy(std::move(b.distance), {n});
+  return out;
+}
+
+}  // namespace
+
 void bind_face_fit(py::module_& m) {
+  py::class_<ClosestPointIndex>(m, "ClosestPointIndex",
+                                "A source surface kept for many closest-point queries (its search structure built once).")
+      .def(py::init([](const CArray<float>& source_vertices, const CArray<int>& face_offsets,
+                       const CArray<int>& face_indices) {
+             return std::make_unique<ClosestPointIndex>(view_rows(source_vertices, 3, "source_vertices"),
+                                                        to_vector(face_offsets), to_vector(face_indices));
+           }),
+           py::arg("source_vertices"), py::arg("face_offsets"), py::arg("face_indices"))
+      .def("bind", &bind_targets, py::arg("targets"), py::arg("target_normals") = py::none(),
+           "What bind_to_surface gives for these targets on this surface.");
   m.def(
       "bind_to_surface",
       [](const CArray<float>& source_vertices, const CArray<int>& face_offsets, const CArray<int>& face_indices,
          const CArray<float>& targets, const py::object& target_normals) {
-        std::vector<int> offsets(face_offsets.data(), face_offsets.data() + face_offsets.size());
-        std::vector<int> indices(face_indices.data(), face_indices.data() + face_indices.size());
-        auto source = view_rows(source_vertices, 3, "source_vertices");
-        auto target = view_rows(targets, 3, "targets");
-        RowMatrixX3f normals(0, 3);
-        if (!target_normals.is_none()) normals = view_rows(target_normals.cast<CArray<float>>(), 3, "target_normals");
-        SurfaceBinding b;
-        {
-          py::gil_scoped_release release;
-          b = bind_to_surface(source, offsets, indices, target, normals);
-        }
-        const py::ssize_t n = b.vertices.rows();
-        py::dict out;
-        out["vertices"] = to_numpy(std::move(b.vertices), {n, 3});
-        out["weights"] = to_numpy(std::move(b.weights), {n, 3});
-        out["distance"] = to_numpy(std::move(b.distance), {n});
-        return out;
+        const ClosestPointIndex index(view_rows(source_vertices, 3, "source_vertices"), to_vector(face_offsets),
+                                      to_vector(face_indices));
+        return bind_targets(index, targets, target_normals);
       },
       py::arg("source_vertices"), py::arg("face_offsets"), py::arg("face_indices"), py::arg("targets"),
       py::arg("target_normals") = py::none(),

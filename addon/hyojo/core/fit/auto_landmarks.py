@@ -143,16 +143,17 @@ class _Samples:
 
 
 class _Surface:
-    """Closest points on a polygon mesh (the native closest-point structure)."""
+    """Closest points on a polygon mesh (the native closest-point structure, built once and asked
+    at every step of the ICP)."""
 
     def __init__(self, vertices, face_offsets, face_indices):
         self.vertices = np.ascontiguousarray(vertices, np.float32)
-        self.offsets = np.ascontiguousarray(face_offsets, np.int32)
-        self.indices = np.ascontiguousarray(face_indices, np.int32)
+        self.index = native_call(native.load().ClosestPointIndex, self.vertices,
+                                 np.ascontiguousarray(face_offsets, np.int32),
+                                 np.ascontiguousarray(face_indices, np.int32))
 
     def closest(self, points):
-        hit = native_call(native.load().bind_to_surface, self.vertices, self.offsets, self.indices,
-                          np.ascontiguousarray(points, np.float32))
+        hit = native_call(self.index.bind, np.ascontiguousarray(points, np.float32))
         corners = self.vertices[hit["vertices"]].astype(np.float64)
         return (corners * hit["weights"][..., None]).sum(axis=1), hit["distance"].astype(np.float64)
 

@@ -1,6 +1,7 @@
 // Face fit: binding an artist's own mesh onto the template fitted to it, so per-vertex values
 // (expression displacements) on the template carry over to the artist's vertices.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "hyojo/mesh/mesh.hpp"
@@ -21,6 +22,27 @@ SurfaceBinding bind_to_surface(const Eigen::Ref<const RowMatrixX3f>& source_vert
                                const std::vector<int>& face_offsets, const std::vector<int>& face_indices,
                                const Eigen::Ref<const RowMatrixX3f>& targets,
                                const Eigen::Ref<const RowMatrixX3f>& target_normals = RowMatrixX3f(0, 3));
+
+class TriangleSurface;
+
+// A source surface kept for many closest-point queries, so its search structure is built once
+// (an ICP asks the same surface again at every step). Not copyable: the structure refers to the
+// vertices it holds.
+class ClosestPointIndex {
+ public:
+  ClosestPointIndex(const Eigen::Ref<const RowMatrixX3f>& source_vertices, const std::vector<int>& face_offsets,
+                    const std::vector<int>& face_indices);
+  ~ClosestPointIndex();
+  ClosestPointIndex(const ClosestPointIndex&) = delete;
+  ClosestPointIndex& operator=(const ClosestPointIndex&) = delete;
+  // What bind_to_surface gives for these targets (and normals) on this surface.
+  SurfaceBinding bind(const Eigen::Ref<const RowMatrixX3f>& targets,
+                      const Eigen::Ref<const RowMatrixX3f>& target_normals = RowMatrixX3f(0, 3)) const;
+
+ private:
+  RowMatrixXd vertices_;
+  std::unique_ptr<TriangleSurface> surface_;
+};
 
 // out(t) = falloff(t) * sum_b weights(t, b) * values(vertices(t, b)): values on the source -> targets.
 void apply_binding(const SurfaceBinding& binding, const Eigen::Ref<const Eigen::VectorXf>& falloff,

@@ -19,18 +19,22 @@ constexpr int kCandidateVertices = 8;
 
 }  // namespace
 
-SurfaceBinding bind_to_surface(const Eigen::Ref<const RowMatrixX3f>& source_vertices,
-                               const std::vector<int>& face_offsets, const std::vector<int>& face_indices,
-                               const Eigen::Ref<const RowMatrixX3f>& targets,
-                               const Eigen::Ref<const RowMatrixX3f>& target_normals) {
+ClosestPointIndex::ClosestPointIndex(const Eigen::Ref<const RowMatrixX3f>& source_vertices,
+                                     const std::vector<int>& face_offsets, const std::vector<int>& face_indices)
+    : vertices_(source_vertices.cast<double>()) {
   Mesh topology;
   topology.face_offsets = face_offsets;
   topology.face_indices = face_indices;
-  const RowMatrixXd source = source_vertices.cast<double>();
-  const TriangleSurface surface(source, topology, "face fit: the source mesh");
-  if (!surface.has_triangles()) throw Error("face fit: the source mesh has no faces");
-  const bool use_normals = target_normals.rows() == targets.rows() && targets.rows() > 0;
+  surface_ = std::make_unique<TriangleSurface>(vertices_, topology, "face fit: the source mesh");
+  if (!surface_->has_triangles()) throw Error("face fit: the source mesh has no faces");
+}
 
+ClosestPointIndex::~ClosestPointIndex() = default;
+
+SurfaceBinding ClosestPointIndex::bind(const Eigen::Ref<const RowMatrixX3f>& targets,
+                                       const Eigen::Ref<const RowMatrixX3f>& target_normals) const {
+  const TriangleSurface& surface = *surface_;
+  const bool use_normals = target_normals.rows() == targets.rows() && targets.rows() > 0;
   const Eigen::Index count = targets.rows();
   SurfaceBinding out;
   out.vertices.resize(count, 3);
@@ -52,6 +56,13 @@ SurfaceBinding bind_to_surface(const Eigen::Ref<const RowMatrixX3f>& source_vert
     out.distance[i] = static_cast<float>((h.point - p).norm());
   }
   return out;
+}
+
+SurfaceBinding bind_to_surface(const Eigen::Ref<const RowMatrixX3f>& source_vertices,
+                               const std::vector<int>& face_offsets, const std::vector<int>& face_indices,
+                               const Eigen::Ref<const RowMatrixX3f>& targets,
+                               const Eigen::Ref<const RowMatrixX3f>& target_normals) {
+  return ClosestPointIndex(source_vertices, face_offsets, face_indices).bind(targets, target_normals);
 }
 
 void apply_binding(const SurfaceBinding& binding, const Eigen::Ref<const Eigen::VectorXf>& falloff,
