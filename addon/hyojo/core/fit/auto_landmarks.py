@@ -30,11 +30,16 @@ from .face_fit import similarity_fit
 # The template's outer skin (face, head and neck): the mouth socket is inside the head and an
 # artist's mesh may lack it, so it takes part in neither the alignment nor the data term.
 OUTER_REGIONS = ("face", "head_and_neck")
-# Points each side of the ICP: a few hundred tell the 24 starts apart (nearest samples, by brute
-# force); a few thousand closest points on the surfaces then fix the best starts' pose.
+# Points each side of the ICP: a couple of hundred tell the 24 starts apart after a few steps
+# (nearest samples, by brute force; on 8 heads the right start ranked first or second after 4
+# steps on 200 points as after 12 on 600), the best few go on with more points, and a few thousand
+# closest points on the surfaces then fix the best starts' pose.
+SCORING_POINTS = 200
+SCORING_ITERATIONS = 4
+SCORED_CANDIDATES = 4
 CANDIDATE_POINTS = 600
+CANDIDATE_ITERATIONS = 8
 REFINE_POINTS = 2000
-CANDIDATE_ITERATIONS = 12
 REFINE_ITERATIONS = 8
 REFINED_CANDIDATES = 2
 # The worst share of matches in each direction is left out: hair, shoulders, eyeballs, a mouth
@@ -47,7 +52,9 @@ WARN_BEND_MM = 4.0
 WARN_UNMATCHED = 0.3
 BEND_QUANTILE = 0.9
 # After the prior's fit, a short non-rigid ICP takes the fit onto the details the prior lacks;
-# the registration's full schedule (six stages) moved the landmarks by under 0.1 mm for twice the time.
+# the registration's full schedule (six stages) moved the landmarks by under 0.1 mm for twice the
+# time. One stage would halve this fit's time again, but on 4 heads it lost 0.03-0.08 mm of median
+# landmark error (0.6-0.9 mm) and on 8 a tenth of the keys' agreement.
 NICP_STIFFNESS = (20.0, 5.0, 2.0)
 SEED = 0
 
@@ -62,6 +69,11 @@ class AutoLandmarks:
     bend_mm: float                        # how far the ICP bent the prior's face (90th percentile)
     unmatched_fraction: float             # of the template's vertices, no mesh surface in reach
     fitted: np.ndarray = field(repr=False, default=None)  # (V, 3) fitted skin, mesh coordinates
+    # The face's mirror plane (a point on it and its unit normal, mesh coordinates): the template's
+    # x = 0 carried by a similarity fit of the template's face to the fitted one. (The alignment's
+    # own frame is not it: the prior's fit still moves the face by up to a centimetre.)
+    mirror_centre: np.ndarray = field(repr=False, default=None)
+    mirror_normal: np.ndarray = field(repr=False, default=None)
 
     @property
     def warning(self):
@@ -131,16 +143,17 @@ class _Samples:
 
 
 class _Surface:
-    """Closest points on a polygon mesh (the native closest-point structure)."""
+    """Closest points on a polygon mesh (the native closest-point structure, built once and asked
+    at every step of the ICP)."""
 
     def __init__(self, vertices, face_offsets, face_indices):
         self.vertices = np.ascontiguousarray(vertices, np.float32)
-        self.offsets = np.ascontiguousarray(face_offsets, np.int32)
-        self.indices = np.ascontiguousarray(face_indices, np.int32)
+        self.index = native_call(native.load().ClosestPointIndex, self.vertices,
+                                 np.ascontiguousarray(face_offsets, np.int32),
+                                 np.ascontiguousarray(face_indices, np.int32))
 
     def closest(self, points):
-        hit = native_call(native.load().bind_to_surface, self.vertices, self.offsets, self.indices,
-                          np.ascontiguousarray(points, np.float32))
+        hit = native_call(self.index.bind, np.ascontiguousarray(points, np.float32))
         corners = self.vertices[hit["vertices"]].astype(np.float64)
         return (corners * hit["weights"][..., None]).sum(axis=1), hit["distance"].astype(np.float64)
 
@@ -184,19 +197,27 @@ def align_template(vertices, face_offsets, face_indices, pack=None, progress=Non
     mesh_centre, mesh_axes, mesh_size = _principal_frame(mesh_samples)
     template_centre, template_axes, template_size = _principal_frame(template_samples)
     s0 = mesh_size / template_size
-    few_t, few_m = template_samples[:CANDIDATE_POINTS], mesh_samples[:CANDIDATE_POINTS]
-    few_template, few_mesh = _Samples(few_t), _Samples(few_m)
-    tried = []
-    rotations = _axis_rotations()
-    for k, p in enumerate(rotations):
+    progress_done = 0.0
+    starts = []
+    for p in _axis_rotations():
         r0 = mesh_axes @ p @ template_axes.T
-        t0 = mesh_centre - s0 * r0 @ template_centre
-        tried.append(_similarity_icp(few_t, few_m, few_template, few_mesh, s0, r0, t0, CANDIDATE_ITERATIONS))
-        if progress:
-            progress(0.5 * (k + 1) / len(rotations), "finding the face's orientation")
-    tried.sort(key=lambda fit: fit[3])
+        starts.append((s0, r0, mesh_centre - s0 * r0 @ template_centre))
+    # Every start scored on few points, then the best few refined on more: the wrong orientations
+    # are centimetres off after a few steps, and the right one need not be found exactly yet.
+    for points, iterations, keep, share in ((SCORING_POINTS, SCORING_ITERATIONS, SCORED_CANDIDATES, 0.2),
+                                            (CANDIDATE_POINTS, CANDIDATE_ITERATIONS, REFINED_CANDIDATES, 0.3)):
+        few_t, few_m = template_samples[:points], mesh_samples[:points]
+        few_template, few_mesh = _Samples(few_t), _Samples(few_m)
+        tried = []
+        for k, (s, r, t) in enumerate(starts):
+            tried.append(_similarity_icp(few_t, few_m, few_template, few_mesh, s, r, t, iterations))
+            if progress:
+                progress(progress_done + share * (k + 1) / len(starts), "finding the face's orientation")
+        tried.sort(key=lambda fit: fit[3])
+        starts = [fit[:3] for fit in tried[:keep]]
+        progress_done += share
     best = None
-    for k, (s, r, t, _) in enumerate(tried[:REFINED_CANDIDATES]):
+    for k, (s, r, t) in enumerate(starts):
         # One way only: the template's surface is the same size whatever the mesh, while a search
         # structure over a 100k-vertex mesh would be rebuilt on every call.
         fit = _similarity_icp(template_samples, mesh_samples, template_surface, None, s, r, t, REFINE_ITERATIONS)
@@ -255,9 +276,12 @@ def place_landmarks(vertices, face_offsets, face_indices, pack=None, progress=No
     bend = _prior_bend(pack, fitted_template, np.asarray(result["shape_prior_weights"])) * MM_PER_UNIT[pack.units]
     fitted = s * fitted_template @ r.T + t
     report = result["report"]
+    face = slice(*pack.regions["face"])
+    _, mirror_rotation, mirror_centre = similarity_fit(skin[face], fitted[face])
     return AutoLandmarks(landmarks=pack.landmarks(fitted), scale=float(s), rotation=r, translation=t,
                          alignment_mm=residual * MM_PER_UNIT[pack.units], bend_mm=bend,
-                         unmatched_fraction=float(report["unmatched_fraction"]), fitted=fitted.astype(np.float32))
+                         unmatched_fraction=float(report["unmatched_fraction"]), fitted=fitted.astype(np.float32),
+                         mirror_centre=mirror_centre, mirror_normal=mirror_rotation[:, 0])
 
 
 def _prior_bend(pack, fitted, weights):
