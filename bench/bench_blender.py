@@ -1,8 +1,10 @@
-"""Live strength slider vs Blender's raw foreach_set, on a ~30k-vertex face (run inside Blender).
+"""Live strength slider and key writes vs Blender's raw foreach_set, on a ~26.5k-vertex face and a
+template-topology one (run inside Blender).
 
-blender -b --factory-startup --python bench/bench_blender.py -- [--subjects 12]
-Prints time per slider update, the share of it spent in foreach_set, and the ratio to a bare
-foreach_set of the same array.
+blender -b --factory-startup --python bench/bench_blender.py -- [--write-docs]
+Prints time per slider update (RBF and linear models), the share of it spent outside foreach_set,
+the ratio to a bare foreach_set of the same array, the key writes against as many foreach_set
+calls, and the eyes' and teeth's key refresh on its own.
 """
 import os
 import sys
@@ -17,9 +19,33 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import best_of, make_face_db, write_docs_section  # noqa: E402
 import hyojo  # noqa: E402
 import hyojo.api as api  # noqa: E402
-from hyojo.blender import mesh_arrays, shape_keys  # noqa: E402
+from hyojo.blender import face_parts, mesh_arrays, shape_keys  # noqa: E402
 from hyojo.core.model.database import load_database, read_landmarks_json  # noqa: E402
 from hyojo.core.model.model import build_model  # noqa: E402
+
+
+def slider_moves(obj, prop):
+    """A slider move on `obj` alternating between two strengths, as a drag does."""
+    state = {"q": 1.0}
+
+    def move():
+        state["q"] = 2.0 if state["q"] == 1.0 else 1.0
+        setattr(obj.hyojo, prop, state["q"])
+    return move
+
+
+def paired_best(function, reference, repeats):
+    """Best times of `function` and `reference` called in turn, so both see the same machine load."""
+    ours, theirs = [], []
+    for _ in range(repeats):
+        ours.append(best_of(function, 1))
+        theirs.append(best_of(reference, 1))
+    return min(ours), min(theirs)
+
+
+def load_average():
+    with open("/proc/loadavg") as fh:
+        return "load average %s on %d cores" % (fh.read().split()[0], os.cpu_count())
 
 
 def main():
@@ -29,6 +55,8 @@ def main():
         landmarks, _ = read_landmarks_json(os.path.join(tmp, "s011", "neutral.landmarks.json"))
     model_path = os.path.join(tempfile.mkdtemp(), "m.hyojo")
     build_model(db.without(["s011"])).save(model_path)
+    linear_path = os.path.join(os.path.dirname(model_path), "linear.hyojo")
+    build_model(db.without(["s011"]), method="linear").save(linear_path)
     hyojo.register()
     bpy.context.scene.hyojo.model_path = model_path
     model = api.load_model(model_path)
@@ -47,25 +75,33 @@ def main():
     register_seconds = time.perf_counter() - t
     n = len(obj.data.vertices)
 
-    state = {"q": 1.0}
-
-    def slider():
-        state["q"] = 2.0 if state["q"] == 1.0 else 1.0
-        obj.hyojo.strength_a = state["q"]
-
     block = obj.data.shape_keys.key_blocks["a"]
     coords = shape_keys.basis_positions(obj).ravel().copy()
-    update = best_of(slider, 30)
-    raw = best_of(lambda: block.data.foreach_set("co", coords), 30)
-    # Writing the 7 expression keys on a template-topology face vs 7 raw foreach_set calls.
+    update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords), 30)
+    # The same face and fit with a linear model (its path is a straight line in PCA space).
+    bpy.context.scene.hyojo.model_path = linear_path
+    api.write_expression_keys(obj, api.load_model(linear_path))
+    update_linear, raw_linear = paired_best(slider_moves(obj, "strength_a"),
+                                            lambda: block.data.foreach_set("co", coords), 30)
+    bpy.context.scene.hyojo.model_path = model_path
+
+    # Writing the 7 expression keys and the blink on a template-topology face (through its fit) vs
+    # as many raw foreach_set calls; and adding them, the template's similarity fit included.
     template_face = bpy.data.objects.new("template_face", mesh_arrays.new_mesh(
         "template_face", db.expression_mesh("s011", "neutral"), db.topology.face_offsets, db.topology.face_indices))
     bpy.context.scene.collection.objects.link(template_face)
     api.add_expression_shape_keys(template_face, model)
     blocks = [b for b in template_face.data.shape_keys.key_blocks][1:]
     flat = shape_keys.basis_positions(template_face).ravel().copy()
-    write_keys = best_of(lambda: api.add_expression_shape_keys(template_face, model), 10)
-    raw_keys = best_of(lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
+    write_keys, raw_keys = paired_best(lambda: api.write_expression_keys(template_face, model),
+                                       lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
+    add_keys = best_of(lambda: api.add_expression_shape_keys(template_face, model), 10)
+
+    # The eyes and teeth: the parts' keys follow the face's on every slider move.
+    face_parts.add_face_parts(template_face)
+    update_template = best_of(slider_moves(template_face, "strength_a"), 10)
+    refresh_parts = best_of(lambda: face_parts.refresh_part_keys(template_face, ["a"]), 10)
+    parts_vertices = len(face_parts.parts_of(template_face).data.vertices)
 
     # Keying 1,000 morae: 100 utterances of 10 morae each, planned timing, one Action per utterance.
     bpy.context.scene.render.fps = 24
@@ -77,15 +113,25 @@ def main():
     lines = [
         "| Hyojo in Blender %s | time | reference | time | ratio |" % bpy.app.version_string,
         "|---|---:|---|---:|---:|",
-        "| live strength-slider update, %d-vertex registered face (%.0f%% of it outside foreach_set) | %.2f ms "
-        "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
+        "| live strength-slider update, %d-vertex registered face, RBF model (%.0f%% of it outside foreach_set) "
+        "| %.2f ms | raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
-        "| writing the 7 expression keys, %d-vertex template-topology face | %.2f ms | 7 raw `foreach_set` | %.2f ms "
-        "| %.2fx |" % (len(template_face.data.vertices), 1e3 * write_keys, 1e3 * raw_keys, write_keys / raw_keys),
+        "| the same with a linear model | %.2f ms | raw `foreach_set` of the same array | %.2f ms | %.2fx |"
+        % (1e3 * update_linear, 1e3 * raw_linear, update_linear / raw_linear),
+        "| writing the 7 expression keys and the blink, %d-vertex template-topology face | %.2f ms "
+        "| %d raw `foreach_set` | %.2f ms | %.2fx |"
+        % (len(template_face.data.vertices), 1e3 * write_keys, len(blocks), 1e3 * raw_keys, write_keys / raw_keys),
+        "| adding them (the template's similarity fit, then the write) | %.2f ms | %d raw `foreach_set` | %.2f ms "
+        "| %.2fx |" % (1e3 * add_keys, len(blocks), 1e3 * raw_keys, add_keys / raw_keys),
+        "| refreshing the eyes' and teeth's key after a slider move (%d part vertices), per key | %.2f ms "
+        "| the face's slider update without it | %.2f ms | %.2fx |"
+        % (parts_vertices, 1e3 * refresh_parts, 1e3 * (update_template - refresh_parts), refresh_parts /
+           max(update_template - refresh_parts, 1e-9)),
         "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"
         % (keying, keying / 10),
         "",
-        "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s." % register_seconds,
+        "Fitting the template to that mesh from landmarks and writing the 7 keys: %.2f s. Load while measuring: %s."
+        % (register_seconds, load_average()),
     ]
     print("\n".join(lines))
     if "--write-docs" in sys.argv:

@@ -73,3 +73,55 @@ def test_face_anywhere_and_remeshed(scene, mesh_db, mesh_db_dir, model_path):
     # parted lips, where a remeshed vertex between the lips is bound to one of them.
     for mean, p99 in errors.values():
         assert mean < 0.35 and p99 < 2.5, errors
+
+
+def test_slider_writes_basis_plus_the_carried_displacement(scene, mesh_db, model_path):
+    """The one-pass native key write gives what the fit's carry gives, on the template's topology
+    and through a surface binding, for RBF and linear models alike."""
+    import hyojo.api as api
+    from hyojo.api import face as face_api
+    from hyojo.core.fit.face_fit import FaceBinding
+    from hyojo.core.model.model import build_model
+    rbf = api.load_model(model_path)
+    linear = build_model(mesh_db.without([HELD_OUT]), method="linear")
+    template = face_object(mesh_db, "template")
+    api.add_expression_shape_keys(template, rbf)
+    bound = face_object(mesh_db, "bound", remesh=True)
+    bound.shape_key_add(name="Basis")
+    n = len(bound.data.vertices)
+    rng = np.random.default_rng(0)
+    weights = rng.random((n, 3)).astype(np.float32)
+    weights /= weights.sum(axis=1, keepdims=True)
+    fit = FaceBinding("surface", np.array([[0, 0, 2], [2, 0, 0], [0, 2, 0]], np.float32),
+                      rng.integers(0, rbf.vertex_count, (n, 3)).astype(np.int32), weights,
+                      rng.random(n).astype(np.float32))
+    face_api._store_fit(bound, fit)
+    for model in (rbf, linear):
+        face_api.write_expression_keys(bound, model)
+        for obj in (template, bound):
+            assert api.update_expression_key(obj, model, "o", 1.7)
+            expected = shape_keys.basis_positions(obj) + face_api.binding_of(obj).displacement(model, "o", 1.7)
+            np.testing.assert_allclose(key_positions(obj, "o"), expected, atol=1e-4)
+
+
+def test_slider_sees_the_basis_after_an_edit(scene, mesh_db, model_path):
+    """The Basis is cached by the mesh's vertex positions: an edit that moves them (edit mode,
+    sculpting) is seen by the next slider move; a script writing the Basis alone calls read_basis."""
+    import hyojo.api as api
+    from hyojo.api import face as face_api
+    model = api.load_model(model_path)
+    obj = face_object(mesh_db)
+    api.add_expression_shape_keys(obj, model)
+    d = face_api.binding_of(obj).displacement(model, "a", 1.5)
+    moved = shape_keys.read_basis(obj) + np.float32(0.25)
+    # As leaving edit mode does: the vertices and the Basis key both take the edit.
+    obj.data.vertices.foreach_set("co", moved.ravel())
+    obj.data.shape_keys.reference_key.data.foreach_set("co", moved.ravel())
+    api.update_expression_key(obj, model, "a", 1.5)
+    np.testing.assert_allclose(key_positions(obj, "a"), moved + d, atol=1e-4)
+    # The Basis alone, by a script, then read afresh.
+    script = moved - np.float32(0.5)
+    obj.data.shape_keys.reference_key.data.foreach_set("co", script.ravel())
+    shape_keys.read_basis(obj)
+    api.update_expression_key(obj, model, "a", 1.5)
+    np.testing.assert_allclose(key_positions(obj, "a"), script + d, atol=1e-4)

@@ -11,6 +11,7 @@ void bind_pca(py::module_& m);
 void bind_registration(py::module_& m);
 void bind_face_fit(py::module_& m);
 void bind_speech(py::module_& m);
+void bind_key_positions(py::module_& m);
 
 PYBIND11_MODULE(_native, m) {
   m.doc() = "Hyojo native core (C++17: Eigen, libsvm, OpenMesh)";
@@ -23,4 +24,5 @@ PYBIND11_MODULE(_native, m) {
   bind_registration(m);
   bind_face_fit(m);
   bind_speech(m);
+  bind_key_positions(m);
 }

@@ -8,7 +8,7 @@ they read from the UI, so nothing here reads the add-on's settings.
 from ..blender.landmarks import landmark_name, landmarks_from_empties
 from ..blender.paths import bpy_path
 from .face import (BINDING_PROPERTY, add_expression_shape_keys, binding_of, fit_face, register_face,
-                   update_expression_key)
+                   update_expression_key, write_expression_keys)
 from .export import export_gltf
 from .landmarks import auto_place_landmarks, landmark_warning, snap_landmarks_to_surface
 from .model import build_model, load_model
@@ -23,4 +23,4 @@ __all__ = ["BINDING_PROPERTY", "add_expression_shape_keys", "add_face_parts", "a
            "clip_frames", "contact_sheet_tiles", "export_gltf", "fit_face", "landmark_name", "landmark_warning",
            "landmarks_from_empties", "load_model", "next_start_frame", "parts_missing_reason", "register_face",
            "render_clip", "render_contact_sheet", "setup_render", "snap_landmarks_to_surface", "start_render_clip",
-           "update_expression_key"]
+           "update_expression_key", "write_expression_keys"]

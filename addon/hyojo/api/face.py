@@ -25,7 +25,7 @@ def fit_face(obj, model, landmarks=None, progress=None):
     if obj is None or obj.type != "MESH":
         raise HyojoError("choose a mesh object as the target face")
     mesh = obj.data
-    vertices = mesh_arrays.vertex_positions(mesh) if mesh.shape_keys is None else shape_keys.basis_positions(obj)
+    vertices = shape_keys.read_basis(obj)  # read afresh, so a fit always sees the Basis as it is
     if landmarks is None:
         landmarks = landmarks_from_empties(obj) or None
     offsets, indices = mesh_arrays.polygons(mesh) if landmarks else (None, None)
@@ -73,15 +73,25 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
                               progress=None):
     """One shape key per expression on `obj` (its Basis is the neutral). Replaces only keys Hyojo
     made; returns the key names. `strengths` (expression -> q) overrides `strength` per expression."""
+    fit_face(obj, model, landmarks, progress=progress)
+    return write_expression_keys(obj, model, strength, naming, strengths)
+
+
+def write_expression_keys(obj, model, strength=1.0, naming="hyojo", strengths=None):
+    """The expression keys (and the blink) written through the face's fit (fit_face first)."""
+    fit = binding_of(obj)
+    if fit is None:
+        raise HyojoError("%s has no face fit for this mesh; add the expression keys again" % obj.name)
     names = key_names(naming)
-    fit = fit_face(obj, model, landmarks, progress=progress)
     strengths = strengths or {}
-    displacements = {names[e]: fit.displacement(model, e, strengths.get(e, strength)) for e in model.expressions}
+    basis = shape_keys.basis_positions(obj, writable=False)
+    positions = {names[e]: _key_positions(model, fit, e, strengths.get(e, strength), basis)
+                 for e in model.expressions}
     blink = _blink(model)
     if blink is not None:   # the speech keys blink with it (core.speech.blinks)
-        displacements[blink_key_name(naming)] = fit.carry(blink)
+        positions[blink_key_name(naming)] = basis + fit.carry(blink)
     try:
-        names = shape_keys.write_keys(obj, displacements)
+        names = shape_keys.write_key_positions(obj, positions)
     except ValueError as error:
         raise HyojoError(str(error)) from None
     if face_parts.parts_of(obj) is not None:
@@ -89,19 +99,35 @@ def add_expression_shape_keys(obj, model, strength=1.0, naming="hyojo", strength
     return names
 
 
+def _key_positions(model, fit, expression, strength, basis):
+    """basis + the expression's displacement carried onto the face, in one native pass."""
+    binding = None if fit.kind == "template" else (fit.vertices, fit.weights, fit.falloff)
+    return model.key_positions(expression, strength, basis, fit.frame, np.empty_like(basis), binding)
+
+
+# The face pack's blink on a model's template, by model (computing it takes a similarity fit of the
+# whole skin); models are few and cached by api.model, so this stays small.
+_blinks = {}
+
+
 def _blink(model):
     """The face pack's blink on the model's template (None when the template is not the pack's)."""
-    from ..core.blink_shape import blink_displacement
-    from ..core.face_pack import load_face_pack
-    return blink_displacement(load_face_pack(), model.template_vertices)
+    cached = _blinks.get(id(model))
+    if cached is None or cached[0] is not model:
+        from ..core.blink_shape import blink_displacement
+        from ..core.face_pack import load_face_pack
+        cached = _blinks[id(model)] = (model, blink_displacement(load_face_pack(), model.template_vertices))
+    return cached[1]
 
 
 def update_expression_key(obj, model, expression, strength, naming="hyojo"):
-    """Rewrites one expression's key for a new strength (the live slider)."""
+    """Rewrites one expression's key for a new strength (the live slider): one read of the mesh's
+    vertex positions (the Basis comes from shape_keys' cache), one native pass, one foreach_set."""
     fit = binding_of(obj)
     name = key_names(naming)[expression]
     if fit is None or name not in shape_keys.hyojo_key_names(obj):
         return False
-    shape_keys.set_key_offset(obj, name, fit.displacement(model, expression, strength))
+    basis = shape_keys.basis_positions(obj, writable=False)
+    shape_keys.set_key_positions(obj, name, _key_positions(model, fit, expression, strength, basis))
     face_parts.refresh_part_keys(obj, [name])
     return True
