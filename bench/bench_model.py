@@ -58,9 +58,12 @@ def main():
     rows = []
 
     # --- PCA ---
-    hyojo_pca = best_of(lambda: native.load().fit_pca(x, 0, 0.98), 5)
     centered = x - x.mean(axis=0)
-    gram = best_of(lambda: centered @ centered.T, 5)
+    # In turn, so both see the same load on a shared machine; the best of each.
+    hyojo_pca, gram = float("inf"), float("inf")
+    for _ in range(8):
+        hyojo_pca = min(hyojo_pca, best_of(lambda: native.load().fit_pca(x, 0, 0.98), 1))
+        gram = min(gram, best_of(lambda: centered @ centered.T, 1))
     svd = best_of(lambda: np.linalg.svd(x - x.mean(axis=0), full_matrices=False), 2)
     ours = native.load().fit_pca(x, 0, 1.0)
     u, s, vt = np.linalg.svd(centered.astype(np.float64), full_matrices=False)
@@ -92,9 +95,9 @@ def main():
     extra = ("Matrix: %d x %d (%d subjects x 7 expressions x %d vertices x 3). PCA variances agree with a "
              "float64 SVD to %.1e (relative, first %d components). Whole model build (PCA, 7 RBF transfer "
              "vectors with cross-validation, classifier): %.2f s; loading the %d OBJ files: %.2f s (%.1fx reading "
-             "their bytes alone, %.2f s; two threads)."
+             "their bytes alone, %.2f s; two threads). Load average while measuring: %s."
              % (n, 3 * v, len(db.subjects), v, agree, k, build_seconds, n + len(db.subjects), load_seconds,
-                load_seconds / read_seconds, read_seconds))
+                load_seconds / read_seconds, read_seconds, open("/proc/loadavg").read().split()[0]))
     print("machine: " + machine_line())
     print(table)
     print(extra)

@@ -124,3 +124,23 @@ def test_wrong_inputs_are_named(held_out_model):
         held_out_model.displacement("laugh")
     with pytest.raises(HyojoError, match="frames"):
         held_out_model.sequence(np.zeros((held_out_model.vertex_count, 3)), "a", frames=0)
+
+
+def test_pca_variances_match_a_float64_svd(mesh_db):
+    """The snapshot PCA (float32 Gram, one tridiagonal reduction, the kept vectors lifted) against a
+    float64 SVD of the same centred displacements: variances within 1e-4 (relative, first 10
+    components), the total within 1e-4, those components orthonormal and along the SVD's directions."""
+    from hyojo import native
+    n, v = len(mesh_db.expressions), mesh_db.vertex_count
+    x = (mesh_db.expressions - mesh_db.neutrals[mesh_db.subject_of]).reshape(n, 3 * v).astype(np.float32)
+    pca = native.load().fit_pca(x, 0, 1.0)
+    centred = x.astype(np.float64) - x.astype(np.float64).mean(axis=0)
+    _, s, vt = np.linalg.svd(centred, full_matrices=False)
+    exact = s ** 2 / (n - 1)
+    k = 10
+    np.testing.assert_allclose(pca["variances"][:k], exact[:k], rtol=1e-4)
+    assert abs(pca["total_variance"] - exact.sum()) < 1e-4 * exact.sum()
+    np.testing.assert_allclose(pca["mean"], x.astype(np.float64).mean(axis=0), atol=1e-5)
+    basis = pca["basis"][:k].astype(np.float64)   # the smallest components are float rounding's
+    np.testing.assert_allclose(basis @ basis.T, np.eye(k), atol=1e-4)
+    np.testing.assert_allclose(np.abs(np.sum(basis[:k] * vt[:k], axis=1)), 1.0, atol=1e-4)

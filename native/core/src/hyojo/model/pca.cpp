@@ -3,16 +3,26 @@
 #include "hyojo/model/pca.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "hyojo/error.hpp"
 
-// LAPACK's MRRR symmetric eigensolver, from the OpenBLAS the core links (blocked and threaded,
-// several times faster than Eigen's scalar solver on the 280 x 280 Gram matrix).
-extern "C" void dsyevr_(const char* jobz, const char* range, const char* uplo, const int* n, double* a,
-                        const int* lda, const double* vl, const double* vu, const int* il, const int* iu,
-                        const double* abstol, int* m, double* w, double* z, const int* ldz, int* isuppz,
-                        double* work, const int* lwork, int* iwork, const int* liwork, int* info);
+// LAPACK, from the OpenBLAS the core links: the symmetric eigenproblem in its stages (what dsyevr
+// does inside), so the Gram matrix is reduced to tridiagonal form once and only the kept
+// eigenvectors are computed (MRRR) and transformed back.
+extern "C" {
+void dsytrd_(const char* uplo, const int* n, double* a, const int* lda, double* d, double* e, double* tau,
+             double* work, const int* lwork, int* info);
+void dsterf_(const int* n, double* d, double* e, int* info);
+void dstemr_(const char* jobz, const char* range, const int* n, double* d, double* e, const double* vl,
+             const double* vu, const int* il, const int* iu, int* m, double* w, double* z, const int* ldz,
+             const int* nzc, int* isuppz, int* tryrac, double* work, const int* lwork, int* iwork,
+             const int* liwork, int* info);
+void dormtr_(const char* side, const char* uplo, const char* trans, const int* m, const int* n, const double* a,
+             const int* lda, const double* tau, double* c, const int* ldc, double* work, const int* lwork,
+             int* info);
+}
 
 namespace hyojo {
 
@@ -54,31 +64,72 @@ int choose_components(const Eigen::VectorXd& variances, double total, const PcaO
 
 namespace {
 
-// Eigenvalues of a symmetric matrix (ascending, lower triangle used) and, when `top` > 0, the
-// eigenvectors of the `top` largest ones (ascending too). Asking for only the needed vectors
-// halves the eigensolver's time on the Gram matrix.
-void symmetric_eigen(Eigen::MatrixXd a, int top, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
-  const int n = static_cast<int>(a.rows());
-  const int il = n - std::max(top, 1) + 1;
-  std::vector<int> support(2 * std::max(1, n));
-  Eigen::VectorXd w(n);
-  vectors.resize(n, std::max(top, 1));
-  int found = 0, info = 0, lwork = -1, liwork = -1, iwork_query = 0;
-  double work_query = 0, unused = 0, tolerance = 0;
-  const char* job = top > 0 ? "V" : "N";
-  const char* range = top > 0 ? "I" : "A";
-  dsyevr_(job, range, "L", &n, a.data(), &n, &unused, &unused, &il, &n, &tolerance, &found, w.data(),
-          vectors.data(), &n, support.data(), &work_query, &lwork, &iwork_query, &liwork, &info);
-  lwork = static_cast<int>(work_query);
-  liwork = iwork_query;
-  std::vector<double> work(lwork);
-  std::vector<int> iwork(liwork);
-  dsyevr_(job, range, "L", &n, a.data(), &n, &unused, &unused, &il, &n, &tolerance, &found, w.data(),
-          vectors.data(), &n, support.data(), work.data(), &lwork, iwork.data(), &liwork, &info);
-  if (info != 0 || found != (top > 0 ? top : n))
-    throw Error("PCA: the eigensolver did not converge (LAPACK info " + std::to_string(info) + ")");
-  values = w.head(found);
+void check_lapack(int info, const char* what) {
+  if (info != 0) throw Error(std::string("PCA: LAPACK's ") + what + " failed (info " + std::to_string(info) + ")");
 }
+
+// A symmetric matrix reduced once to tridiagonal form T = Q^T A Q (its lower triangle is used and
+// overwritten with Q's reflectors): all eigenvalues from T, then the vectors of the largest few.
+class SymmetricEigen {
+ public:
+  explicit SymmetricEigen(Eigen::MatrixXd a) : a_(std::move(a)), n_(static_cast<int>(a_.rows())) {
+    diagonal_.resize(n_);
+    off_diagonal_.resize(std::max(1, n_ - 1));
+    tau_.resize(std::max(1, n_ - 1));
+    int info = 0, lwork = -1;
+    double query = 0;
+    dsytrd_("L", &n_, a_.data(), &n_, diagonal_.data(), off_diagonal_.data(), tau_.data(), &query, &lwork, &info);
+    lwork = std::max(1, static_cast<int>(query));
+    std::vector<double> work(lwork);
+    dsytrd_("L", &n_, a_.data(), &n_, diagonal_.data(), off_diagonal_.data(), tau_.data(), work.data(), &lwork,
+            &info);
+    check_lapack(info, "dsytrd");
+  }
+
+  // All eigenvalues, ascending.
+  Eigen::VectorXd values() const {
+    Eigen::VectorXd d = diagonal_, e = off_diagonal_;
+    int info = 0;
+    dsterf_(&n_, d.data(), e.data(), &info);
+    check_lapack(info, "dsterf");
+    return d;
+  }
+
+  // The eigenvectors of the `top` largest eigenvalues (n x top, ascending like the values).
+  Eigen::MatrixXd top_vectors(int top) const {
+    Eigen::VectorXd d = diagonal_, e(n_), w(n_);
+    e.head(n_ - 1) = off_diagonal_.head(n_ - 1);
+    e[n_ - 1] = 0.0;
+    Eigen::MatrixXd z(n_, top);
+    const int il = n_ - top + 1;
+    int found = 0, info = 0, tryrac = 1, lwork = -1, liwork = -1, iwork_query = 0;
+    double work_query = 0, unused = 0;
+    std::vector<int> support(2 * std::max(1, top));
+    dstemr_("V", "I", &n_, d.data(), e.data(), &unused, &unused, &il, &n_, &found, w.data(), z.data(), &n_, &top,
+            support.data(), &tryrac, &work_query, &lwork, &iwork_query, &liwork, &info);
+    lwork = std::max(1, static_cast<int>(work_query));
+    liwork = std::max(1, iwork_query);
+    std::vector<double> work(lwork);
+    std::vector<int> iwork(liwork);
+    dstemr_("V", "I", &n_, d.data(), e.data(), &unused, &unused, &il, &n_, &found, w.data(), z.data(), &n_, &top,
+            support.data(), &tryrac, work.data(), &lwork, iwork.data(), &liwork, &info);
+    check_lapack(info, "dstemr");
+    if (found != top) throw Error("PCA: the eigensolver found " + std::to_string(found) + " of " + std::to_string(top) + " vectors");
+    // z <- Q z: back from the tridiagonal basis.
+    lwork = -1;
+    dormtr_("L", "L", "N", &n_, &top, a_.data(), &n_, tau_.data(), z.data(), &n_, &work_query, &lwork, &info);
+    lwork = std::max(1, static_cast<int>(work_query));
+    work.assign(lwork, 0.0);
+    dormtr_("L", "L", "N", &n_, &top, a_.data(), &n_, tau_.data(), z.data(), &n_, work.data(), &lwork, &info);
+    check_lapack(info, "dormtr");
+    return z;
+  }
+
+ private:
+  Eigen::MatrixXd a_;
+  int n_;
+  Eigen::VectorXd diagonal_, off_diagonal_, tau_;
+};
 
 }  // namespace
 
@@ -110,41 +161,40 @@ Pca fit_pca(const Eigen::Ref<const RowMatrixXf>& samples, const PcaOptions& opti
   }
   // NaN and inf in any sample propagate into the Gram or covariance matrix.
   if (!matrix.allFinite()) throw Error("PCA: samples contain NaN or infinite values");
-  Eigen::VectorXd eigenvalues;
-  Eigen::MatrixXd eigenvectors;
-  symmetric_eigen(matrix, 0, eigenvalues, eigenvectors);
-  const Eigen::VectorXd descending = eigenvalues.reverse().cwiseMax(0.0) / double(n - 1);
+  const SymmetricEigen eigen(matrix);
+  const Eigen::VectorXd descending = eigen.values().reverse().cwiseMax(0.0) / double(n - 1);
   pca.total_variance = descending.sum();
   const int k = choose_components(descending, pca.total_variance, options);
   pca.variances = descending.head(k);
-  symmetric_eigen(matrix, k, eigenvalues, eigenvectors);
+  const Eigen::MatrixXd eigenvectors = eigen.top_vectors(k);
 
   Eigen::MatrixXf top(matrix.rows(), k);  // leading eigenvectors, largest first
   for (int j = 0; j < k; ++j) top.col(j) = eigenvectors.col(k - 1 - j).cast<float>();
   if (n <= d) {
-    // U_k = Xc^T v_k / |.|: the snapshot eigenvectors lifted to sample space. Xc^T v = X^T v - m (1.v),
-    // and 1.v is ~0 for every non-null component, but the correction keeps it exact.
-    // One pass over the data gives both the mean (first row) and X^T v for every component.
+    // U_k = Xc^T v_k / |.|: the snapshot eigenvectors lifted to sample space. Xc^T v = X^T (v - mean(v) 1),
+    // so centring each v (mean(v) is ~0 for every non-null component, but this keeps it exact) lifts
+    // with the raw samples; one product gives the mean (last row) and every component at once.
     Eigen::MatrixXf weights(n, k + 1);
-    weights.col(0).setConstant(1.f / float(n));
-    weights.rightCols(k) = top;
-    RowMatrixXf lifted = weights.transpose() * samples;
-    pca.mean = lifted.row(0).transpose();
-    pca.basis = lifted.bottomRows(k);
-    const Eigen::VectorXf ones_dot = top.colwise().sum().transpose();
-    pca.basis -= ones_dot * pca.mean.transpose();
-    for (int j = 0; j < k; ++j) {
-      const float norm = pca.basis.row(j).norm();
-      if (norm > 0) pca.basis.row(j) /= norm;
-    }
+    weights.leftCols(k) = top.rowwise() - top.colwise().mean();
+    weights.col(k).setConstant(1.f / float(n));
+    pca.basis.noalias() = weights.transpose() * samples;
+    pca.mean = pca.basis.row(k).transpose();
+    pca.basis.conservativeResize(k, d);  // drops the mean's row; row-major, so in place
   } else {
     pca.basis = top.transpose();
   }
-  // A fixed sign per component (largest coordinate positive) makes models reproducible.
+  // Unit rows with a fixed sign (largest coordinate positive, so models are reproducible), in one
+  // pass each to find the norm and that coordinate and one to scale.
   for (int j = 0; j < k; ++j) {
-    Eigen::Index arg;
-    pca.basis.row(j).cwiseAbs().maxCoeff(&arg);
-    if (pca.basis(j, arg) < 0) pca.basis.row(j) *= -1.f;
+    auto row = pca.basis.row(j);
+    double squares = 0.0;
+    float largest = 0.f;
+    for (Eigen::Index c = 0; c < row.size(); ++c) {
+      const float x = row[c];
+      squares += double(x) * double(x);
+      if (std::abs(x) > std::abs(largest)) largest = x;
+    }
+    if (squares > 0) row *= float((largest < 0 ? -1.0 : 1.0) / std::sqrt(squares));
   }
   return pca;
 }
