@@ -7,6 +7,7 @@ SHARED := $(abspath ../shared)
 
 .PHONY: all deps build addon install-addon test test-cpp test-pytest test-blender demo evaluate bench bench-scan-model bench-registration-accuracy bench-reading bench-align bench-point-clouds bench-scan-memory clean
 .PHONY: bench-auto-landmarks
+.PHONY: bench-scale
 .PHONY: fuzz test-sanitize test-tsan
 
 all: build
@@ -97,6 +98,11 @@ bench-point-clouds: build
 # Peak memory of registering one scan at ~75k, ~290k and ~1.15M points, each in a fresh process.
 bench-scan-memory: build
 	$(PYTHON) bench/bench_scan_memory.py --write-docs
+
+# Mesh databases of 10, 40, 100 and 400 subjects to a model: time and peak memory (a few minutes,
+# most of it writing the 3,200-mesh sample database to a temporary folder); kept out of `make bench`.
+bench-scale: build
+	$(PYTHON) bench/bench_scale.py --write-docs
 
 bench-registration-accuracy: build
 	$(PYTHON) bench/bench_registration_accuracy.py --write-docs

@@ -77,12 +77,12 @@ def main():
 
     block = obj.data.shape_keys.key_blocks["a"]
     coords = shape_keys.basis_positions(obj).ravel().copy()
-    update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords), 30)
+    update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords), 60)
     # The same face and fit with a linear model (its path is a straight line in PCA space).
     bpy.context.scene.hyojo.model_path = linear_path
     api.write_expression_keys(obj, api.load_model(linear_path))
     update_linear, raw_linear = paired_best(slider_moves(obj, "strength_a"),
-                                            lambda: block.data.foreach_set("co", coords), 30)
+                                            lambda: block.data.foreach_set("co", coords), 60)
     bpy.context.scene.hyojo.model_path = model_path
 
     # Writing the 7 expression keys and the blink on a template-topology face (through its fit) vs
@@ -94,7 +94,7 @@ def main():
     blocks = [b for b in template_face.data.shape_keys.key_blocks][1:]
     flat = shape_keys.basis_positions(template_face).ravel().copy()
     write_keys, raw_keys = paired_best(lambda: api.write_expression_keys(template_face, model),
-                                       lambda: [b.data.foreach_set("co", flat) for b in blocks], 10)
+                                       lambda: [b.data.foreach_set("co", flat) for b in blocks], 30)
     add_keys = best_of(lambda: api.add_expression_shape_keys(template_face, model), 10)
 
     # The eyes and teeth: the parts' keys follow the face's on every slider move.
