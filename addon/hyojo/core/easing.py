@@ -1,4 +1,6 @@
 """The native core's easing curves for whole arrays of times (numpy), for keying timelines."""
+from functools import lru_cache
+
 import numpy as np
 
 from .. import native
@@ -43,7 +45,8 @@ _HANDLE_STEPS = 101
 
 def flat_bezier_curve(handle_share, samples=_BEZIER_SAMPLES):
     """(x, y) along the cubic Bezier from (0, 0) to (1, 1) whose handles are flat and reach
-    `handle_share` of the segment: (share, 0) and (1 - share, 1)."""
+    `handle_share` of the segment: (share, 0) and (1 - share, 1). A column of shares gives a row
+    of samples per share."""
     u = np.linspace(0.0, 1.0, samples)
     b1, b2, b3 = 3 * (1 - u) ** 2 * u, 3 * (1 - u) * u ** 2, u ** 3
     return b1 * handle_share + b2 * (1 - handle_share) + b3, b2 + b3
@@ -53,10 +56,14 @@ def sigmoid_bezier_handle(a=None):
     """(handle share, max deviation): the flat handle length (a share of each segment) whose Bezier
     is nearest the rescaled sigmoid in the largest difference, and that difference (a share of the
     transition). Flat handles keep an edited key from overshooting its neighbours."""
-    best = None
-    for share in np.linspace(0.0, MAX_HANDLE_SHARE, _HANDLE_STEPS):
-        x, y = flat_bezier_curve(share)
-        deviation = float(np.abs(y - ease_array(x, "sigmoid", a)).max())
-        if best is None or deviation < best[1]:
-            best = (float(share), deviation)
-    return best
+    return _sigmoid_bezier_handle(float(native_a() if a is None else a))
+
+
+# Remembered per coefficient: a script keys thousands of transitions with a handful of coefficients.
+@lru_cache(maxsize=4096)
+def _sigmoid_bezier_handle(a):
+    shares = np.linspace(0.0, MAX_HANDLE_SHARE, _HANDLE_STEPS)
+    x, y = flat_bezier_curve(shares[:, None])   # every candidate at once: one row each
+    deviations = np.abs(y - ease_array(x, "sigmoid", a)).max(axis=1)
+    best = int(np.argmin(deviations))   # the shortest handle of the nearest, as a search from 0 finds
+    return float(shares[best]), float(deviations[best])

@@ -91,3 +91,17 @@ def test_the_bezier_handle_measures_its_fit():
     gentle_share, gentle = sigmoid_bezier_handle(3.0)
     assert gentle < 0.01 and gentle_share < share
     np.testing.assert_allclose(bezier_steps(0.0, 4), np.linspace(0, 1, 5), atol=1e-3)   # no handles: a line
+
+
+@pytest.mark.parametrize("a", [0.5, 3.0, 10.0, 25.0])
+def test_the_bezier_handle_is_the_nearest_of_every_candidate(a):
+    """All candidates are scored at once: the one picked is still the nearest, and the shortest
+    handle on a tie (a = 0.5 leaves several within float noise of a line)."""
+    from hyojo.core.easing import MAX_HANDLE_SHARE
+    share, deviation = sigmoid_bezier_handle(a)
+    scores = []
+    for candidate in np.linspace(0.0, MAX_HANDLE_SHARE, 101):
+        x, y = flat_bezier_curve(candidate)
+        scores.append(np.abs(y - ease_array(x, "sigmoid", a)).max())
+    assert deviation == min(scores) and share == np.linspace(0.0, MAX_HANDLE_SHARE, 101)[int(np.argmin(scores))]
+    assert sigmoid_bezier_handle(a) is sigmoid_bezier_handle(a)   # remembered, not searched again

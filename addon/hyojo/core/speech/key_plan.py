@@ -6,6 +6,7 @@ of a transition). Keys in the middle of a run where a channel holds still are le
 flat Bezier between two equal keys holds the value. A transition whose handles would move a key by
 more than the plan's largest step in one frame gets shorter handles (a gentler ease)."""
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import List
 
 import numpy as np
@@ -31,6 +32,13 @@ def bezier_steps(share, span):
     return np.interp(np.arange(span + 1) / span, x, y)
 
 
+# Remembered: a script's transitions repeat the same few (handle share, frames) pairs thousands of times.
+@lru_cache(maxsize=65536)
+def _largest_bezier_step(share, span):
+    """The largest share of a transition one frame covers on a `span`-frame flat Bezier."""
+    return float(np.diff(bezier_steps(share, span)).max())
+
+
 def transition_shares(track, easing="sigmoid", a=None, max_step=MAX_STEP):
     """The handle share of each transition between the track's targets: the sigmoid's Bezier
     (each transition's own coefficient), shortened until no frame moves a key by more than max_step."""
@@ -46,7 +54,7 @@ def transition_shares(track, easing="sigmoid", a=None, max_step=MAX_STEP):
         span = targets[k + 1].frame - targets[k].frame
         change = float(np.abs(_values_at(track, k + 1) - _values_at(track, k)).max())
         for share in np.linspace(cache[coefficient], 0.0, _SHARE_STEPS):
-            if change * np.diff(bezier_steps(share, span)).max() <= max_step + 1e-9:
+            if change * _largest_bezier_step(float(share), int(span)) <= max_step + 1e-9:
                 break
         shares[k] = share
     return shares

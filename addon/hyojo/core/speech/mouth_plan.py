@@ -23,6 +23,7 @@ so they sum to at most 1 too. A smile curve s(t) is layered as (1 - s) * speech 
 so the jaw is never opened twice.
 """
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import List, Optional
 
 import numpy as np
@@ -123,6 +124,7 @@ def snap_targets(targets, fps):
     return kept
 
 
+@lru_cache(maxsize=65536)   # a script asks for the same few spans and coefficients per transition
 def _largest_step(span, easing, a):
     """The largest share of a transition one frame covers when it spans `span` frames."""
     return float(np.diff(ease_array(np.arange(span + 1) / span, easing, a)).max())
