@@ -29,7 +29,20 @@ find_path(METIS_INCLUDE_DIR NAMES metis.h REQUIRED)
 # zip needs no espeak-ng to load, and says what to install when a voice is asked for.
 find_path(ESPEAK_NG_INCLUDE_DIR NAMES espeak-ng/speak_lib.h REQUIRED)
 
+# `make fuzz`: the core instrumented with ASan, UBSan and libFuzzer's coverage (clang), and the
+# harnesses in fuzz/ linked against it.
+option(HYOJO_FUZZ "libFuzzer build: the core instrumented, the harnesses in fuzz/" OFF)
+if(HYOJO_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(native)
+
+if(HYOJO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(BUILD_TESTING)
   enable_testing()

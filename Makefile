@@ -110,8 +110,13 @@ bench-auto-landmarks: build
 # ---- hardening: fuzzing and sanitizer builds (docs/bad-input.md) ----
 # libFuzzer (clang, ASan+UBSan) on the model, mesh and landmark readers, FUZZ_SECONDS each.
 FUZZ_SECONDS ?= 60
+# The harnesses link the core itself (HYOJO_FUZZ, a Debug build at -O1: Eigen's asserts on); a
+# build-fuzz configured from fuzz/ alone, as it once was, is configured anew (its corpus is kept).
 fuzz: deps
-	mkdir -p build-fuzz && cmake -S fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ \
+	mkdir -p build-fuzz
+	grep -qs '^CMAKE_HOME_DIRECTORY:INTERNAL=$(CURDIR)$$' build-fuzz/CMakeCache.txt || rm -rf build-fuzz/CMakeCache.txt build-fuzz/CMakeFiles
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_CXX_COMPILER=clang++ \
+	  -DHYOJO_FUZZ=ON -DHYOJO_BUILD_PYTHON=OFF -DBUILD_TESTING=OFF \
 	  > build-fuzz/configure.log 2>&1 || { cat build-fuzz/configure.log; exit 1; }
 	cmake --build build-fuzz -j2
 	fuzz/run $(FUZZ_SECONDS) build-fuzz
