@@ -132,7 +132,8 @@ def main():
             write_sample_database(full, sizes[-1], 0)
             sys.stderr.write("bench-scale: written in %.0f s\n" % (time.perf_counter() - t))
         for n in sizes:
-            db = subset(full, os.path.join(tmp, "db%d" % n), n)
+            # Each size its own folder beside the full one (whose own name is taken by the largest size).
+            db = subset(full, os.path.join(tmp, "first%d" % n), n)
             loads.append(load_average())
             result = subprocess.run([sys.executable, os.path.abspath(__file__), "--measure", db],
                                     check=True, capture_output=True, text=True)
