@@ -44,7 +44,17 @@ class ClosestPointIndex {
   std::unique_ptr<TriangleSurface> surface_;
 };
 
-// out(t) = falloff(t) * sum_b weights(t, b) * values(vertices(t, b)): values on the source -> targets.
+// Target t's value carried across a binding, before its falloff: sum_b weights(t, b) * values(vertices(t, b)).
+// Shared by apply_binding and the slider's one-pass key write (key_positions.hpp); indices unchecked.
+template <class Vertices, class Weights, class Values>
+Eigen::RowVector3f carried_value(const Vertices& vertices, const Weights& weights, const Values& values,
+                                 Eigen::Index t) {
+  Eigen::RowVector3f v = Eigen::RowVector3f::Zero();
+  for (int b = 0; b < 3; ++b) v += weights(t, b) * values.row(vertices(t, b));
+  return v;
+}
+
+// out(t) = falloff(t) * carried_value(t): values on the source -> targets.
 void apply_binding(const SurfaceBinding& binding, const Eigen::Ref<const Eigen::VectorXf>& falloff,
                    const Eigen::Ref<const RowMatrixX3f>& values, Eigen::Ref<RowMatrixX3f> out);
 

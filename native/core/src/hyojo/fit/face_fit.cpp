@@ -70,11 +70,8 @@ void apply_binding(const SurfaceBinding& binding, const Eigen::Ref<const Eigen::
   const Eigen::Index count = binding.vertices.rows();
   if (out.rows() != count || falloff.size() != count)
     throw Error("face fit: output and falloff need one row per bound vertex");
-  for (Eigen::Index i = 0; i < count; ++i) {
-    Eigen::RowVector3f v = Eigen::RowVector3f::Zero();
-    for (int b = 0; b < 3; ++b) v += binding.weights(i, b) * values.row(binding.vertices(i, b));
-    out.row(i) = falloff[i] * v;
-  }
+  for (Eigen::Index i = 0; i < count; ++i)
+    out.row(i) = falloff[i] * carried_value(binding.vertices, binding.weights, values, i);
 }
 
 }  // namespace hyojo

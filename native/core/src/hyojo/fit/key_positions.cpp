@@ -2,6 +2,7 @@
 #include "hyojo/fit/key_positions.hpp"
 
 #include "hyojo/error.hpp"
+#include "hyojo/fit/face_fit.hpp"
 
 namespace hyojo {
 
@@ -27,34 +28,18 @@ void expression_key_positions(const Model& model, const std::string& expression,
   if (scratch.size() != 3 * v) throw Error("key positions: the scratch array must hold 3 x the template's vertices");
   scratch.setZero();
   model.add_target_displacement(expression, q, scratch);
-  const float* d = scratch.data();
+  const Eigen::Map<const RowMatrixX3f> d(scratch.data(), v, 3);
   const Eigen::Matrix3f& F = frame;
-  // out_i = basis_i + F m_i, m_i the displacement at face vertex i; scalar code, no temporaries.
+  // out_i = basis_i + F m_i, m_i the displacement at face vertex i; fixed-size, no temporaries.
   for (Eigen::Index i = 0; i < n; ++i) {
-    float x, y, z;
-    if (bound) {
-      x = y = z = 0.f;
-      for (int b = 0; b < 3; ++b) {
-        const int t = bound_vertices(i, b);
-        if (t < 0 || t >= v)
+    if (bound)
+      for (int b = 0; b < 3; ++b)
+        if (bound_vertices(i, b) < 0 || bound_vertices(i, b) >= v)
           throw Error("key positions: the face's binding names a vertex outside the model's template; fit the "
                       "face again");
-        const float w = bound_weights(i, b);
-        x += w * d[3 * t];
-        y += w * d[3 * t + 1];
-        z += w * d[3 * t + 2];
-      }
-      x *= falloff[i];
-      y *= falloff[i];
-      z *= falloff[i];
-    } else {
-      x = d[3 * i];
-      y = d[3 * i + 1];
-      z = d[3 * i + 2];
-    }
-    out(i, 0) = basis(i, 0) + F(0, 0) * x + F(0, 1) * y + F(0, 2) * z;
-    out(i, 1) = basis(i, 1) + F(1, 0) * x + F(1, 1) * y + F(1, 2) * z;
-    out(i, 2) = basis(i, 2) + F(2, 0) * x + F(2, 1) * y + F(2, 2) * z;
+    const Eigen::RowVector3f m =
+        bound ? Eigen::RowVector3f(falloff[i] * carried_value(bound_vertices, bound_weights, d, i)) : d.row(i);
+    out.row(i) = basis.row(i) + m * F.transpose();
   }
 }
 
