@@ -48,7 +48,9 @@ COUNTED = """
 1台 イチダイ|8台 ハチダイ|1機 イッキ|6機 ロッキ|3巻 サンカン|1巻 イッカン|2脚 ニキャク|1脚 イッキャク
 1隻 イッセキ|1章 イッショウ|6章 ロクショウ|8章 ハッショウ|1周 イッシュウ|10周 ジュッシュウ|1勝 イッショウ
 3勝 サンショウ|1戦 イッセン|5か国 ゴカコク|1か国 イッカコク|10種類 ジュッシュルイ|3号 サンゴウ|20代 ニジュウダイ
-1部 イチブ|1話 イチワ|3両 サンリョウ
+1部 イチブ|1話 イチワ|3両 サンリョウ|1セント イッセント|10セント ジュッセント|5セント ゴセント
+20チーム ニジュッチーム|8チーム ハッチーム|1トン イットン|3トン サントン|100カロリー ヒャッカロリー
+1分間 イップンカン|3分間 サンプンカン|4分間 ヨンプンカン|5分間 ゴフンカン|10分間 ジュップンカン
 """
 KANJI = """
 八百 ハッピャク|三百 サンビャク|六百 ロッピャク|三千 サンゼン|八千 ハッセン|千 セン|二千十九 ニセンジュウキュウ
@@ -96,6 +98,20 @@ def test_phone_numbers_digit_by_digit(text, kana):
     assert read_phone_number(text, 0) == (kana, len(text))
 
 
+@pytest.mark.parametrize("text, at, kana", [
+    ("内線214", 2, "ニーイチヨン"), ("市外局番213", 4, "ニーイチサン"), ("電話番号1234", 4, "イチニーサンヨン"),
+])
+def test_codes_digit_by_digit(text, at, kana):
+    assert read_phone_number(text, at) == (kana, len(text))
+
+
+def test_thousands_separated_by_a_japanese_comma():
+    # 、 separates thousands only before a group starting with 0: a list's items (1、2年, 100、200) do not
+    assert read_arabic("1、000", 0) == ("セン", 5) and read_arabic("29、002", 0) == ("ニマンキュウセンニ", 6)
+    assert read_arabic("1、2", 0) == ("イチ", 1) and read_arabic("100、200", 0) == ("ヒャク", 3)
+    assert read_arabic("1、0000", 0) == ("イチ", 1)
+
+
 def test_not_phone_numbers():
     assert read_phone_number("3-5", 0) is None and read_phone_number("2024", 0) is None
     assert read_phone_number("1990-2000", 0) is None
@@ -117,6 +133,8 @@ def test_said(spelled, pronounced):
     ("DNA", "ディーエヌエー"), ("NHKで", "エヌエイチケーデ"), ("A", "エー"), ("3～5個", "サンカラゴコ"),
     ("1877年", "センハッピャクナナジューナナネン"), ("２０２４年３月１日", "ニセンニジューヨネンサンガツツイタチ"),
     ("A&B", "エーアンドビー"), ("1+1=2", "イチプラスイチイコールニ"), ("30℃", "サンジュード"),
+    # 後 after a span of time is ゴ
+    ("2時間後", "ニジカンゴ"), ("3日後", "ミッカゴ"), ("6ヶ月後", "ロッカゲツゴ"), ("10分後", "ジュップンゴ"),
 ])
 def test_read_aloud_in_text(text, kana):
     assert read_text(text, mecab="/nonexistent/mecab").kana == kana

@@ -33,6 +33,14 @@ def test_error_places_are_sorted_by_kind(ours, reference, kind):
 def test_corpus_reads_with_prosody_marks_removed():
     sentences = read_corpus(CORPUS, limit=2)
     assert sentences[0].key == "BASIC5000_0001" and sentences[0].kana == "ミズヲマレーシアカラカワナクテワナラナイノデス"
+    # the pause mark _ stays a pause: 木曜日、停戦会談は、...
+    assert sentences[1].kana.startswith("モクヨービ、テーセンカイダンワ、")
+
+
+def test_a_hatsuon_before_a_pause_is_no_closure():
+    # 一難、またまた: the ン is said before the pause, so it does not close the lips for the マ after it
+    assert [c for _, c in tokens(segment("イチナン、マタ"))][3] is False
+    assert [c for _, c in tokens(segment("イチナンマタ"))][3] is True
 
 
 @needs_unidic
@@ -40,6 +48,6 @@ def test_first_hundred_sentences():
     # floors a little under the measured figures (docs/speech.md), so a regression fails
     result = score(read_corpus(CORPUS, limit=100), Options()).to_dict()
     assert result["refused"] == 0
-    assert result["mora_error_rate"] <= 0.02, result
-    assert result["sentence_accuracy"] >= 0.75, result
-    assert result["closure_recall"] >= 0.97 and result["closure_precision"] >= 0.95, result
+    assert result["mora_error_rate"] <= 0.0125, result
+    assert result["sentence_accuracy"] >= 0.84, result
+    assert result["closure_recall"] >= 0.98 and result["closure_precision"] >= 0.97, result

@@ -40,6 +40,18 @@ needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["
     ("世界中で", "セカイジュウデ", "セカイジューデ"), ("一日中", "イチニチジュウ", "イチニチジュー"),
     ("会議中", "カイギチュウ", "カイギチュー"), ("一晩泊まる", "ヒトバントマル", "ヒトバントマル"),
     ("日本国内", "ニホンコクナイ", "ニホンコクナイ"),
+    # rendaku after a kanji stem with its okurigana (思い|通り, 出入り|口)
+    ("思い通りにする", "オモイドオリニスル", "オモイドーリニスル"), ("出入り口は", "デイリグチワ", "デイリグチワ"),
+    # 気に入る is キニイル; 入る alone stays ハイル
+    ("気に入っている", "キニイッテイル", "キニイッテイル"), ("部屋に入る", "ヘヤニハイル", "ヘヤニハイル"),
+    # 何より, and the readings of today: 出生 シュッセイ, 早急 ソウキュウ (as said; spelled as UniDic)
+    ("何よりも", "ナニヨリモ", "ナニヨリモ"), ("出生率", "シュッショウリツ", "シュッセーリツ"),
+    ("早急に", "サッキュウニ", "ソーキューニ"),
+    # 間 after a verb is "while", アイダ, but 間もない and あっという間 stay マ
+    ("いない間に", "イナイアイダニ", "イナイアイダニ"), ("締める間", "シメルアイダ", "シメルアイダ"),
+    # 数 (a few) leaves a counter in h as it is
+    ("数分間", "スウフンカン", "スーフンカン"), ("数本の", "スウホンノ", "スーホンノ"), ("数回", "スウカイ", "スーカイ"),
+    ("感じる間もない", "カンジルマモナイ", "カンジルマモナイ"), ("あっと言う間に", "アットイウマニ", "アットユーマニ"),
 ])
 def test_corrected_readings(text, spelled, said):
     assert read_text(text, options=Options(spelling=True)).kana == spelled

@@ -33,7 +33,7 @@ SEMI_VOICED = str.maketrans("ハヒフヘホ", "パピプペポ")
 # counter -> (reading, row): row 'k'/'s'/'t'/'h' for the geminating initials, 'p' for loan words
 # in p (only 10 geminates: ジュッパーセント), '' for the others
 COUNTERS = {
-    "本": ("ホン", "h"), "匹": ("ヒキ", "h"), "杯": ("ハイ", "h"), "分": ("フン", "h"), "泊": ("ハク", "h"),
+    "本": ("ホン", "h"), "匹": ("ヒキ", "h"), "杯": ("ハイ", "h"), "分": ("フン", "h"), "分間": ("フンカン", "h"), "泊": ("ハク", "h"),
     "発": ("ハツ", "h"), "歩": ("ホ", "h"), "品": ("ヒン", "h"), "票": ("ヒョウ", "h"), "服": ("フク", "h"),
     "回": ("カイ", "k"), "個": ("コ", "k"), "階": ("カイ", "k"), "課": ("カ", "k"), "ヶ月": ("カゲツ", "k"),
     "か月": ("カゲツ", "k"), "カ月": ("カゲツ", "k"), "ヵ月": ("カゲツ", "k"), "ヶ所": ("カショ", "k"),
@@ -53,13 +53,19 @@ COUNTERS = {
     "隻": ("セキ", "s"), "章": ("ショウ", "s"), "室": ("シツ", "s"), "席": ("セキ", "s"), "周": ("シュウ", "s"),
     "勝": ("ショウ", "s"), "戦": ("セン", "s"), "種類": ("シュルイ", "s"), "号": ("ゴウ", ""), "代": ("ダイ", ""),
     "部": ("ブ", ""), "両": ("リョウ", ""), "話": ("ワ", ""),
+    # loan-word counters geminate like native ones (ジュッセント, ニジュッチーム, イットン)
+    "セント": ("セント", "s"), "チーム": ("チーム", "t"), "トン": ("トン", "t"), "カロリー": ("カロリー", "k"),
 }
 LONGEST_COUNTER = max(len(c) for c in COUNTERS)
+MINUTES = ("分", "分間")
 # 4 and 7 and 9 before these counters
 FOUR_YO = ("人", "年", "時", "円", "時間", "年間", "人目")
 # 17日 27日 are シチニチ in the dictionaries but ナナニチ in JSUT's recordings, so 日 is not here
 SEVEN_SHICHI = ("時", "月", "時間")
 NINE_KU = ("時", "月", "時間", "日")
+# 後 after a span of time is ゴ, "later" (2時間後 ニジカンゴ, 6ヶ月後 ロッカゲツゴ), as UniDic reads it
+# after a kanji numeral; the number is read here, so MeCab would see 後 alone (アト)
+TIME_SPANS = ("秒", "分", "時間", "日", "週間", "週", "ヶ月", "か月", "カ月", "ヵ月", "年", "世紀")
 NATIVE_DAYS = {2: "フツカ", 3: "ミッカ", 4: "ヨッカ", 5: "イツカ", 6: "ムイカ", 7: "ナノカ", 8: "ヨウカ",
                9: "ココノカ", 10: "トオカ", 14: "ジュウヨッカ", 20: "ハツカ", 24: "ニジュウヨッカ"}
 NATIVE_TSU = {1: "ヒトツ", 2: "フタツ", 3: "ミッツ", 4: "ヨッツ", 5: "イツツ", 6: "ムッツ", 7: "ナナツ",
@@ -70,7 +76,10 @@ LETTERS = dict(zip("ABCDEFGHIJKLMNOPQRSTUVWXYZ", (
     "エス ティー ユー ブイ ダブリュー エックス ワイ ゼット").split()))
 SYMBOLS = {"%": "パーセント", "&": "アンド", "+": "プラス", "=": "イコール", "×": "カケル", "÷": "ワル",
            "@": "アット", "℃": "ド", "°": "ド", "#": "シャープ", "$": "ドル", "¥": "エン", "￥": "エン"}
-NUMBER = re.compile(r"(?:\d+[兆億万])+\d*|\d{1,3}(?:,\d{3})+(?!\d)|\d+")
+# 1,000 separators; 、 separates thousands too where a text's commas were made Japanese (JSUT
+# writes 1、000名, 29、002フィート), but only before a group that starts with 0, which no item of
+# a list (1、2年, 100、200) does
+NUMBER = re.compile(r"(?:\d+[兆億万])+\d*|\d{1,3}(?:,\d{3})+(?!\d)|\d{1,3}(?:、0\d{2})+(?!\d)|\d+")
 
 
 def _under_ten_thousand(n, last_geminates=False):
@@ -162,14 +171,24 @@ def _counted(n, counter, after_month=False):
     return number + _counter_initial(reading, row, counter, number, last)
 
 
+# 数 (a few) before a counter in h leaves it as it is (数本 スウホン, 数分 スウフン, 数匹 スウヒキ),
+# where UniDic voices it after the ー of スー (スーポン, スープン). (何本 ナンボン, 何杯 ナンバイ, the
+# sound change of 3, helped the JSUT 4000 but not the held-out 1000: left to UniDic.)
+def few_kana(counter):
+    """Spelled kana for 数 before a counter of COUNTERS, or None when UniDic's reading stands."""
+    if COUNTERS[counter][1] == "h":
+        return "スウ" + COUNTERS[counter][0]
+    return None
+
+
 def _counter_initial(reading, row, counter, number, last):
     """The counter with its first kana changed as the number before it asks (ポン ボン)."""
     first = reading[:1]
     if row == "h":
         if number.endswith("ッ"):
             first = first.translate(SEMI_VOICED)
-        elif last == 3 or last >= 1000 or (counter == "分" and last == 4):
-            first = first.translate(SEMI_VOICED if counter == "分" else VOICED)
+        elif last == 3 or last >= 1000 or (counter in MINUTES and last == 4):
+            first = first.translate(SEMI_VOICED if counter in MINUTES else VOICED)
     elif counter in ("階", "軒") and last == 3 or counter == "足" and (last == 3 or last >= 1000):
         first = first.translate(VOICED)
     return first + reading[1:]
@@ -205,10 +224,17 @@ PHONE_NUMBER = re.compile(r"\d{2,}[-ー－]\d{2,}(?:[-ー－]\d{2,})+|0\d+[-ー�
 PHONE_DIGITS = DIGITS[:2] + ("ニー",) + DIGITS[3:5] + ("ゴー",) + DIGITS[6:]
 
 
+# A number after these names a line or a code, not a quantity, and is said digit by digit as phone
+# numbers are (内線214 ニーイチヨン, 市外局番213 ニーイチサン)
+CODE_AFTER = ("内線", "局番", "番号")
+
+
 def read_phone_number(text, at):
     """(spelled kana with 、 between groups, end index) for a hyphenated digit string at text[at],
-    else None."""
+    or any digits after one of CODE_AFTER, else None."""
     m = PHONE_NUMBER.match(text, at)
+    if not m and text[:at].endswith(CODE_AFTER):
+        m = re.compile(r"\d+").match(text, at)
     if not m:
         return None
     groups = re.split("[-ー－]", m.group())
@@ -235,7 +261,10 @@ def read_arabic(text, at, after_month=False):
     if counter == "分" and text[end + 1:end + 2] == "の":
         return fraction_kana(value), end + 1
     if counter:
-        return _counted(value, counter, after_month), end + len(counter)
+        end += len(counter)
+        if counter in TIME_SPANS and text[end:end + 1] == "後":
+            return _counted(value, counter, after_month) + "ゴ", end + 1  # 2時間後 ニジカンゴ, as 二時間後
+        return _counted(value, counter, after_month), end
     return number_kana(value), end
 
 
@@ -247,8 +276,8 @@ def fraction_kana(n):
 def _arabic_value(digits):
     """1,000 -> 1000; 1億2000万 -> 120000000 (Arabic digits with kanji group names)."""
     total = 0
-    for part, group in re.findall(r"([\d,]+)([兆億万]?)", digits):
-        total += int(part.replace(",", "")) * KANJI_GROUPS.get(group, 1)
+    for part, group in re.findall(r"([\d,、]+)([兆億万]?)", digits):
+        total += int(re.sub("[,、]", "", part)) * KANJI_GROUPS.get(group, 1)
     return total
 
 

@@ -6,7 +6,9 @@ Notation is normalised before comparing, because the same sound can be written t
   * a long vowel is the same whether written ー or as the vowel repeated (カア = カー), so a vowel
     mora equal to the vowel before it counts as ー; エイ and オウ are not folded: whether they are
     said as one long vowel is exactly what is measured;
-  * pauses, punctuation and the corpus's prosody marks (^ $ [ ] # ? _) are not morae.
+  * pauses, punctuation and the corpus's prosody marks (^ $ [ ] # ? _) are not morae; but the
+    pause mark _ stays a pause (、), so a ン before it is not scored as closing the lips for an m
+    after the pause (一難、またまた: the ン is said before the pause, not as [m]).
 """
 import difflib
 import re
@@ -17,7 +19,8 @@ from typing import List
 from .kana import Options
 from .morae import segment, texts_to_morae
 
-PROSODY_MARKS = re.compile(r"[\^$\[\]#?_]")
+PROSODY_MARKS = re.compile(r"[\^$\[\]#?]")
+PAUSE_MARK = "_"
 
 
 @dataclass
@@ -33,7 +36,7 @@ def read_corpus(path, limit=None):
     with open(path, encoding="utf-8") as f:
         for line in f:
             key, text, kana = line.rstrip("\n").split("\t")
-            out.append(Sentence(key, text, PROSODY_MARKS.sub("", kana)))
+            out.append(Sentence(key, text, PROSODY_MARKS.sub("", kana).replace(PAUSE_MARK, "、")))
             if limit and len(out) >= limit:
                 break
     return out

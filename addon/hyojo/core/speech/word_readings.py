@@ -32,6 +32,11 @@ def merge_numerals(words, dic):
             out.append(lexical[0])
             k = lexical[1]
             continue
+        few = _few(words, k)
+        if few:
+            out.append(few)
+            k += 2
+            continue
         j = k
         while j < len(words) and words[j].pos.startswith(dic.numeral if dic else "名詞,数") \
                 and numbers.kanji_number_value(words[j].surface) is not None:
@@ -59,6 +64,16 @@ def merge_numerals(words, dic):
             out.append(dictionaries.Word(numeral + (counter or ""), kana, numbers.said(kana), "名詞,数"))
         k = end
     return out
+
+
+def _few(words, k):
+    """数 and the counter after it (数本 スウホン) as one Word, else None."""
+    if k + 1 >= len(words) or words[k].surface != "数" or words[k + 1].surface not in numbers.COUNTERS:
+        return None
+    kana = numbers.few_kana(words[k + 1].surface)
+    if kana is None:
+        return None
+    return dictionaries.Word(words[k].surface + words[k + 1].surface, kana, numbers.said(kana), "名詞,数")
 
 
 # Words whose numerals count nothing, read as any dictionary gives them (大辞林), where UniDic cuts
@@ -143,7 +158,10 @@ def _geminate_one(words):
 # or more colloquially (本当 ホント); いう is said ユー; in speech 明日 is アシタ (アス in writing);
 # 町中 is マチジュウ, all over town, more than マチナカ, downtown.
 # Measured on the JSUT kana (docs/speech.md), where each was wrong more often than right.
-SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ", "町中": "マチジュー"}
+# 出生 and 早急 are シュッセイ and ソウキュウ today, the readings the NHK dictionary and 大辞林 give
+# beside the older シュッショウ and サッキュウ (JSUT: 3 of 3, 2 of 2).
+SAID_AS = {"本当": "ホントー", "いう": "ユー", "言う": "ユー", "明日": "アシタ", "町中": "マチジュー",
+           "出生": "シュッセー", "早急": "ソーキュー"}
 # 母さん 父さん 兄さん 姉さん (お母さん): the family words before さん take their familiar forms
 FAMILY_BEFORE_SAN = {"母": "カア", "父": "トウ", "兄": "ニイ", "姉": "ネエ"}
 # 中 after a place or a span of time is ジュウ, throughout (世界中, 一日中); after an activity チュウ,
@@ -154,11 +172,17 @@ DRAWN = ("絵", "図", "グラフ", "線", "円", "地図", "漫画", "マンガ
 # 何時 in kanji asks the hour (ナンジ: the 常用漢字表 gives no いつ for it) but for いつか いつも
 # いつの間に, which are written 何時 too
 ITSU_BEFORE = ("か", "も", "の", "しか", "でも")
-# 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を).
-NANI_BEFORE = ("も", "か", "が", "を", "に")
+# 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を,
+# 何より).
+NANI_BEFORE = ("も", "か", "が", "を", "に", "より")
 # 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
 # (日本人 ニホンジン, 日本語 ニホンゴ, 日本酒 ニホンシュ).
 NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化", "国内", "国外", "国有")
+
+
+# 間 after a verb, an auxiliary or an adjective is アイダ, "while" (いない間, 締める間: JSUT 7 of 8;
+# the eighth is 間もない, マ), but for the idiom あっという間 (マ)
+CLAUSE_ENDS = ("動詞", "助動詞", "形容詞")
 
 
 UNVOICED = str.maketrans("ガギグゲゴザジズゼゾダヂヅデドバビブベボパピプペポ", "カキクケコサシスセソタチツテトハヒフヘホハヒフヘホ")
@@ -202,6 +226,12 @@ def _takes_rendaku(word):
         and not any(c in VOICED_OBSTRUENTS for c in word.said[1:])
 
 
+def _written_as_compound_head(surface):
+    """Whether a noun can be a compound's first half written together with the next: it ends in a
+    kanji (貯金|箱), or is a kanji stem with its okurigana (思い|通り オモイドオリ, 出入り|口 デイリグチ)."""
+    return bool(surface) and (is_kanji(surface[-1]) or (is_kanji(surface[0]) and "\u3041" <= surface[-1] <= "\u3096"))
+
+
 def _voice_compound_heads(words):
     """Rendaku (連濁): a word that is the second half of a compound written together takes the
     voiced initial its UniDic entry marks (貯金箱 チョキンバコ, 土砂降り ドシャブリ, 誕生日 タンジョービ)
@@ -210,14 +240,15 @@ def _voice_compound_heads(words):
     for k in range(1, len(words)):
         w, before = words[k], words[k - 1]
         if _takes_rendaku(w) and before.pos.startswith(COMPOUND_HEADS) and before.surface \
-                and is_kanji(before.surface[-1]) and not (w.surface == "所" and before.surface in SHO_AFTER):
+                and _written_as_compound_head(before.surface) and not (w.surface == "所" and before.surface in SHO_AFTER):
             w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
 
 
 def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
-    cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン."""
+    cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン; 入る in
+    気に入る is イル; 間 after a verb is アイダ."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
@@ -248,6 +279,12 @@ def _context_readings(words):
             w.said = w.spelled = "ノチ"  # 後に opening a sentence or phrase is "later", のちに
         elif w.surface == "山" and k > 0 and w.said == "ヤマ" and _names_a_mountain(words[k - 1]):
             w.said = w.spelled = "サン"
+        elif w.surface == "間" and w.said == "マ" and k > 0 and words[k - 1].pos.startswith(CLAUSE_ENDS) \
+                and nxt != "も" and words[k - 1].surface not in ("言う", "いう"):
+            w.said = w.spelled = "アイダ"  # いない間: while; 間もない and あっという間 stay マ
+        elif w.surface.startswith("入") and w.said.startswith("ハイ") and k > 1 \
+                and (words[k - 2].surface, words[k - 1].surface) == ("気", "に"):
+            w.said, w.spelled = "イ" + w.said[2:], "イ" + w.spelled[2:]  # 気に入る: キニイル, never ハイル
 
 
 def _names_a_mountain(word):
