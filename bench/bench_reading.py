@@ -90,10 +90,12 @@ def main():
                     with open(args.wrong, "w", encoding="utf-8") as f:
                         json.dump(result.wrong, f, ensure_ascii=False, indent=0)
     print(kinds)
+    load = os.getloadavg()[0]  # a busy machine slows the batch: say how busy it was
     speed = batch_speed(sentences)
     lines = ["%d JSUT basic5000 sentences (`make bench-reading`):" % len(sentences), ""] + rows + [
         "", kinds, "",
-        "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included." % speed]
+        "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included (load average "
+        "%.1f on %d cores when measured)." % (speed, load, os.cpu_count())]
     print(lines[-1])
     held = heldout(args.heldout) if args.heldout else None
     if args.write_docs:

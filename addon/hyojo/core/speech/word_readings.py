@@ -81,7 +81,7 @@ def _few(words, k):
 LEXICAL_NUMERAL_WORDS = {"三日月": "ミカヅキ", "二人三脚": "ニニンサンキャク", "一石二鳥": "イッセキニチョウ",
                          "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ",
                          "三つ子": "ミツゴ", "四つ子": "ヨツゴ", "五つ子": "イツツゴ", "一晩": "ヒトバン",
-                         "一財産": "ヒトザイサン"}
+                         "一財産": "ヒトザイサン", "五分五分": "ゴブゴブ", "四六時中": "シロクジチュウ"}
 LONGEST_LEXICAL = max(len(w) for w in LEXICAL_NUMERAL_WORDS)
 # a date in kanji that UniDic takes for a surname (四月一日 ワタヌキ, 八月一日 ホズミ)
 KANJI_DATE = re.compile("([〇一二三四五六七八九十]+)月([〇一二三四五六七八九十]+)日")
@@ -146,7 +146,8 @@ def _geminate_one(words):
     (numbers.py), which UniDic leaves out when 一 stands alone before a noun."""
     for k, w in enumerate(words[:-1]):
         nxt = words[k + 1]
-        if w.pos.startswith("名詞,数") and w.surface.endswith("一") and w.said.endswith("イチ") \
+        ordinal = k > 0 and words[k - 1].surface == "第"  # 第一主題 ダイイチシュダイ: an ordinal keeps イチ
+        if w.pos.startswith("名詞,数") and w.surface.endswith("一") and w.said.endswith("イチ") and not ordinal \
                 and is_kanji(nxt.surface[:1]) and nxt.pos.startswith(("名詞", "接尾辞")) \
                 and nxt.said[:1] in GEMINATING:
             w.said = w.spelled = w.said[:-1] + "ッ"
@@ -180,6 +181,19 @@ NANI_BEFORE = ("も", "か", "が", "を", "に", "より")
 NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化", "国内", "国外", "国有")
 
 
+# 種 and 実 as the Sino-Japanese シュ and ジツ are bound: they follow a noun or a demonstrative (その
+# 種, 各種, 実に, 実は). Standing free (opening the phrase, or after a clause: まいた種は, 種が芽を, 実が
+# 成る, 実を結ぶ) they are the native nouns タネ and ミ before a particle, but for 実は and 実に
+# (actually, truly) and 実を言うと (to tell the truth), which stay ジツ.
+FREE_NATIVE = {"種": ("シュ", "タネ", ("が", "を", "は", "も", "に")), "実": ("ジツ", "ミ", ("が", "を", "も"))}
+
+
+def _says_the_truth(words, k):
+    """実を言う, 実を申せば: 実 is the truth (ジツ), not a fruit."""
+    after = words[k + 2].surface if k + 2 < len(words) else ""
+    return words[k].surface == "実" and after.startswith(("言", "い", "申"))
+
+
 # 間 after a verb, an auxiliary or an adjective is アイダ, "while" (いない間, 締める間: JSUT 7 of 8;
 # the eighth is 間もない, マ), but for the idiom あっという間 (マ)
 CLAUSE_ENDS = ("動詞", "助動詞", "形容詞")
@@ -208,9 +222,10 @@ VOICED = str.maketrans("カキクケコサシスセソタチツテトハヒフ�
 COMPOUND_VOICING = ("濁", "混合")
 VOICED_OBSTRUENTS = "ガギグゲゴザジズゼゾダヂヅデドバビブベボ"
 COMPOUND_HEADS = ("名詞,普通名詞", "名詞,固有名詞", "接頭辞")
-# the Sino-Japanese halves that do voice after a noun (JSUT: 会社 4 of 4, 所 5 of 7): 保険会社
-# ホケンガイシャ, 研究所 ケンキュージョ
-SINO_JAPANESE_VOICING = ("会社", "所")
+# the Sino-Japanese halves that do voice after a noun (JSUT: 会社 4 of 4, 所 5 of 7, 時計 2 of 2):
+# 保険会社 ホケンガイシャ, 研究所 ケンキュージョ, 腕時計 ウデドケイ (so the NHK dictionary gives
+# 腕時計 置き時計 砂時計 柱時計)
+SINO_JAPANESE_VOICING = ("会社", "所", "時計")
 # ... but these say 所 ショ (as the NHK pronunciation dictionary gives them): 事務所 ジムショ
 SHO_AFTER = ("事務", "裁判", "刑務", "事業", "営業", "製作", "奉行", "発電", "変電", "拘置", "登記")
 # native nouns UniDic marks as voicing that, after a noun, are a phrase rather than a compound's half
@@ -239,7 +254,9 @@ def _voice_compound_heads(words):
     voice too rarely to guess (JSUT: 7 of 262 after a noun) but for 会社 and 所."""
     for k in range(1, len(words)):
         w, before = words[k], words[k - 1]
-        if _takes_rendaku(w) and before.pos.startswith(COMPOUND_HEADS) and before.surface \
+        # a Sino-Japanese half voices after a noun, not after a prefix (反時計 ハントケイ)
+        heads = COMPOUND_HEADS if w.origin == "和" else COMPOUND_HEADS[:2]
+        if _takes_rendaku(w) and before.pos.startswith(heads) and before.surface \
                 and _written_as_compound_head(before.surface) and not (w.surface == "所" and before.surface in SHO_AFTER):
             w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
 
@@ -248,7 +265,8 @@ def _context_readings(words):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
     cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン; 入る in
-    気に入る is イル; 間 after a verb is アイダ."""
+    気に入る is イル; 間 after a verb is アイダ; 種 and 実 standing free are タネ and ミ; 通っ after
+    が is トオッ (passes)."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and nxt in NANI_BEFORE:
@@ -279,6 +297,11 @@ def _context_readings(words):
             w.said = w.spelled = "ノチ"  # 後に opening a sentence or phrase is "later", のちに
         elif w.surface == "山" and k > 0 and w.said == "ヤマ" and _names_a_mountain(words[k - 1]):
             w.said = w.spelled = "サン"
+        elif w.surface in FREE_NATIVE and w.said == FREE_NATIVE[w.surface][0] and nxt in FREE_NATIVE[w.surface][2] \
+                and (k == 0 or words[k - 1].pos.startswith(CLAUSE_ENDS)) and not _says_the_truth(words, k):
+            w.said = w.spelled = FREE_NATIVE[w.surface][1]  # まいた種は タネ, 実を結ぶ ミ; その種の シュ
+        elif w.surface.startswith("通") and w.said.startswith("カヨッ") and k > 0 and words[k - 1].surface == "が":
+            w.said, w.spelled = "トオッ" + w.said[3:], "トオッ" + w.spelled[3:]  # 道が通って: passes, not commutes
         elif w.surface == "間" and w.said == "マ" and k > 0 and words[k - 1].pos.startswith(CLAUSE_ENDS) \
                 and nxt != "も" and words[k - 1].surface not in ("言う", "いう"):
             w.said = w.spelled = "アイダ"  # いない間: while; 間もない and あっという間 stay マ
