@@ -110,6 +110,17 @@ def test_kana_conjunctions_say_their_particle(text, said):
 
 
 @needs_mecab
+@pytest.mark.parametrize("text, said", [
+    # MeCab sees the numbers beside a run, so its edges parse as in the sentence: へ after 5階 is a
+    # particle, は before 1つ too; the numbers themselves are read by numbers.py
+    ("5階へは、", "ゴカイエワ、"), ("選ぶべきはただ1つ、", "エラブベキワタダヒトツ、"), ("2時間後の便", "ニジカンゴノビン"),
+])
+def test_runs_are_read_with_the_numbers_beside_them(text, said):
+    r = read_text(text)
+    assert r.kana == said and len(r.spans) == len(r.kana)
+
+
+@needs_mecab
 def test_mecab_spans_point_at_words():
     r = read_text("大学へ、キネクト社")
     assert r.kana == "ダイガクエ、キネクトシャ"
@@ -131,12 +142,15 @@ def test_unreadable_word_is_named():
 @pytest.mark.parametrize("text, kana, word", [
     ("仔馬を", "コウマオ", None),                      # UniDic knows it; IPAdic did not
     ("去々年", "キョキョネン", "去々"),                  # 々 repeats the kanji before it
+    ("逓騎哨", None, "逓騎"),                            # KANJIDIC spells テイキ; as said テーキ
 ])
 def test_fallbacks_never_refuse(text, kana, word):
     r = read_text(text)
     if kana is not None:
         assert r.kana == kana
     assert [w.word for w in r.warnings][:1] == ([word] if word else [w.word for w in r.warnings][:1])
+    if word == "逓騎":
+        assert r.kana.startswith("テーキ") and read_text(text, options=Options(spelling=True)).kana.startswith("テイキ")
 
 
 def test_hiragana_particles_without_mecab_are_read_as_written():

@@ -216,6 +216,9 @@ class _Plan:
         # (そう): MeCab tells the particle from the syllable (はな) and ソー from オモウ; only those
         # readings are taken, the rest stays as the user spelled it
         self.particle_runs = []
+        # numbers read here, by where they start and end in norm: MeCab is shown them beside a run
+        # for context (５階へは: へ is a particle after 階; alone, へは is not parsed so)
+        self.numbers_from, self.numbers_to = {}, {}
         self.warnings = []
 
     def warn(self, a, b, message):
@@ -248,12 +251,12 @@ def _plan_text(text, options):
             i = j
         elif "0" <= c <= "9" and numbers.read_phone_number(norm, i):
             spelled, j = numbers.read_phone_number(norm, i)
-            i = _add_piece(plan, i, j, plan.kana(spelled))
+            i = _add_number(plan, i, j, spelled)
         elif "0" <= c <= "9":
             spelled, j = numbers.read_arabic(norm, i, after_month=norm[:i].endswith("月"))
             if j < n - 1 and norm[j] in "~〜" and "0" <= norm[j + 1] <= "9":
                 spelled, j = spelled + "カラ", j + 1  # 3～5: "three to five"
-            i = _add_piece(plan, i, j, plan.kana(spelled))
+            i = _add_number(plan, i, j, spelled)
         elif is_romaji_letter(c):
             j = i
             while j < n and (is_romaji_letter(norm[j]) or norm[j] in "'-"):
@@ -293,6 +296,11 @@ def _may_hold_particle(norm, i, j):
     if any(p in norm[i + 1:j] for p in "はへ"):
         return True
     return norm[i] in "はへ" and i > 0 and norm[i - 1] not in " \u3000\t\n、。,.!?「『（("
+
+
+def _add_number(plan, i, j, spelled):
+    plan.numbers_from[i] = plan.numbers_to[j] = plan.norm[i:j]
+    return _add_piece(plan, i, j, plan.kana(spelled))
 
 
 def _add_piece(plan, i, j, kana, piece=None):
@@ -370,6 +378,7 @@ def _fallback_readings(surfaces, main, options):
                 break
             kana, previous = kana + reading, reading
         else:
+            kana = kana if options.spelling else numbers.said(kana)  # KANJIDIC spells: 逓騎 テイキ, said テーキ
             found[surface] = (kana, "in no dictionary; read kanji by kanji as %s (KANJIDIC); write it in kana "
                                     "if that is wrong" % kana)
     return found
@@ -388,7 +397,7 @@ def _read_kanji_runs(plans, options):
         return
     main = dictionaries.choose(options.dictionary)
     try:
-        results = dictionaries.run([norm for _, (_, norm, _), _ in runs], main, options.mecab)
+        results = _run_in_context(runs, main, options)
     except HyojoError:
         if any(not particles for _, _, particles in runs):
             raise
@@ -409,6 +418,41 @@ def _read_kanji_runs(plans, options):
                      or _ends_in_particle(to_katakana(w.surface), w.said) or w.surface in word_readings.SAID_AS
                      else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
+
+
+def _run_in_context(runs, main, options):
+    """MeCab's words for each run, read with the numbers beside it (５階へは, 選ぶべきはただ１つ) so the
+    run's first and last words are parsed as in the sentence; the numbers' own words are dropped.
+    A run whose edge MeCab joins to a number's word is read again alone."""
+    contexts = [(plan.numbers_to.get(start, ""), plan.numbers_from.get(start + len(norm), ""))
+                for plan, (start, norm, _), _ in runs]
+    results = dictionaries.run([left + norm + right for ((_, (_, norm, _), _), (left, right)) in zip(runs, contexts)],
+                               main, options.mecab)
+    alone = []
+    for k, ((left, right), words) in enumerate(zip(contexts, results)):
+        trimmed = _trim_context(words, len(left), len(right))
+        if trimmed is None:
+            alone.append(k)
+        else:
+            results[k] = trimmed
+    if alone:
+        for k, words in zip(alone, dictionaries.run([runs[k][1][1] for k in alone], main, options.mecab)):
+            results[k] = words
+    return results
+
+
+def _trim_context(words, left, right):
+    """words without those covering the first ``left`` and last ``right`` characters; None when a
+    word straddles either edge."""
+    total = sum(len(w.surface) for w in words)
+    out, at = [], 0
+    for w in words:
+        a, at = at, at + len(w.surface)
+        if a < left < at or a < total - right < at:
+            return None
+        if a >= left and at <= total - right:
+            out.append(w)
+    return out
 
 
 def _assemble_run(plan, norm, spans, words, fallback):
