@@ -40,8 +40,9 @@ needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["
     ("世界中で", "セカイジュウデ", "セカイジューデ"), ("一日中", "イチニチジュウ", "イチニチジュー"),
     ("会議中", "カイギチュウ", "カイギチュー"), ("一晩泊まる", "ヒトバントマル", "ヒトバントマル"),
     ("日本国内", "ニホンコクナイ", "ニホンコクナイ"),
-    # rendaku after a kanji stem with its okurigana (思い|通り, 出入り|口)
+    # rendaku after a kanji stem with its okurigana (思い|通り, 出入り|口) or a word in hiragana
     ("思い通りにする", "オモイドオリニスル", "オモイドーリニスル"), ("出入り口は", "デイリグチワ", "デイリグチワ"),
+    ("けんか腰で", "ケンカゴシデ", "ケンカゴシデ"), ("いいとこ取り", "イイトコドリ", "イートコドリ"),
     # 気に入る is キニイル; 入る alone stays ハイル
     ("気に入っている", "キニイッテイル", "キニイッテイル"), ("部屋に入る", "ヘヤニハイル", "ヘヤニハイル"),
     # 何より, and the readings of today: 出生 シュッセイ, 早急 ソウキュウ (as said; spelled as UniDic)

@@ -243,8 +243,10 @@ def _takes_rendaku(word):
 
 def _written_as_compound_head(surface):
     """Whether a noun can be a compound's first half written together with the next: it ends in a
-    kanji (貯金|箱), or is a kanji stem with its okurigana (思い|通り オモイドオリ, 出入り|口 デイリグチ)."""
-    return bool(surface) and (is_kanji(surface[-1]) or (is_kanji(surface[0]) and "\u3041" <= surface[-1] <= "\u3096"))
+    kanji (貯金|箱), is a kanji stem with its okurigana (思い|通り オモイドオリ, 出入り|口 デイリグチ), or
+    a word written in hiragana (けんか|腰 ケンカゴシ, いいとこ|取り イイトコドリ)."""
+    return bool(surface) and (is_kanji(surface[-1]) or (is_kanji(surface[0]) and "\u3041" <= surface[-1] <= "\u3096")
+                              or (len(surface) >= 2 and all("\u3041" <= c <= "\u3096" for c in surface)))
 
 
 def _voice_compound_heads(words):
