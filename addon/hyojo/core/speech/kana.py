@@ -410,14 +410,22 @@ def _read_kanji_runs(plans, options):
     results = [_join_unknown(words) for words in results]
     unknown = [w.surface for words in results for w in words if not w.spelled and not _all_kana(w.surface)]
     fallback = _fallback_readings(unknown, main, options) if unknown else {}
-    for words in results:
-        word_readings.correct(words)
+    for (plan, (start, norm, _), _), words in zip(runs, results):
+        word_readings.correct(words, ends_phrase=_ends_phrase(plan.norm, start + len(norm)))
     for (plan, (start, norm, spans), particles), words in zip(runs, results):
         if particles:
             words = [w if w.pos.startswith("助詞") or _only_longer(to_katakana(w.surface), w.said)
                      or _ends_in_particle(to_katakana(w.surface), w.said) or w.surface in word_readings.SAID_AS
                      else dictionaries.Word(w.surface, "", "", w.pos) for w in words]
         plan.pieces[start] = (_assemble_run(plan, norm, spans, words, fallback), start + len(norm))
+
+
+PHRASE_ENDS = " \u3000\t\n、。，．,.!?！？「」『』（）()…"
+
+
+def _ends_phrase(norm, end):
+    """Whether a run ending at norm[end] closes a phrase (punctuation, a space, or the end)."""
+    return end >= len(norm) or norm[end] in PHRASE_ENDS
 
 
 def _run_in_context(runs, main, options):

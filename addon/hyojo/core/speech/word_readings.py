@@ -13,13 +13,14 @@ from . import numbers
 from .kana_chart import is_kanji
 
 
-def correct(words):
-    """All the corrections after numerals are joined, in order, on one run's words."""
+def correct(words, ends_phrase=False):
+    """All the corrections after numerals are joined, in order, on one run's words; ``ends_phrase``
+    says the run is followed by punctuation or the end of the text."""
     _full_numerals(words)
     _geminate_one(words)
     _unvoice_word_starts(words)
     _voice_compound_heads(words)
-    _context_readings(words)
+    _context_readings(words, ends_phrase)
 
 
 def merge_numerals(words, dic):
@@ -174,7 +175,7 @@ DRAWN = ("絵", "図", "グラフ", "線", "円", "地図", "漫画", "マンガ
 # いつの間に, which are written 何時 too
 ITSU_BEFORE = ("か", "も", "の", "しか", "でも")
 # 何 is ナン before most words (何の, 何度) but ナニ before these particles (何も, 何か, 何が, 何を,
-# 何より).
+# 何より) and where it ends a phrase (会って何。 何、彼に).
 NANI_BEFORE = ("も", "か", "が", "を", "に", "より")
 # 日本 alone is ニッポン as often as ニホン in JSUT, but the compounds UniDic cuts in two are ニホン
 # (日本人 ニホンジン, 日本語 ニホンゴ, 日本酒 ニホンシュ).
@@ -244,9 +245,11 @@ def _takes_rendaku(word):
 def _written_as_compound_head(surface):
     """Whether a noun can be a compound's first half written together with the next: it ends in a
     kanji (貯金|箱), is a kanji stem with its okurigana (思い|通り オモイドオリ, 出入り|口 デイリグチ), or
-    a word written in hiragana (けんか|腰 ケンカゴシ, いいとこ|取り イイトコドリ)."""
+    a word written in hiragana or katakana (けんか|腰 ケンカゴシ, ビニール|袋 ビニールブクロ)."""
+    def all_in(first, last):
+        return len(surface) >= 2 and all(first <= c <= last or c == "ー" for c in surface)
     return bool(surface) and (is_kanji(surface[-1]) or (is_kanji(surface[0]) and "\u3041" <= surface[-1] <= "\u3096")
-                              or (len(surface) >= 2 and all("\u3041" <= c <= "\u3096" for c in surface)))
+                              or all_in("\u3041", "\u3096") or all_in("\u30a1", "\u30fa"))
 
 
 def _voice_compound_heads(words):
@@ -263,7 +266,7 @@ def _voice_compound_heads(words):
             w.spelled, w.said = (r[:1].translate(VOICED) + r[1:] for r in (w.spelled, w.said))
 
 
-def _context_readings(words):
+def _context_readings(words, ends_phrase=False):
     """Readings that depend on the next or previous word, which UniDic gets wrong: 何 before a
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
     cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン; 入る in
@@ -271,7 +274,7 @@ def _context_readings(words):
     が is トオッ (passes)."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
-        if w.surface == "何" and nxt in NANI_BEFORE:
+        if w.surface == "何" and (nxt in NANI_BEFORE or (k == len(words) - 1 and ends_phrase)):
             w.said = w.spelled = "ナニ"
         elif w.surface == "他" and nxt in ("の", "に"):
             w.said = w.spelled = "ホカ"
