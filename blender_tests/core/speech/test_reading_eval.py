@@ -48,6 +48,6 @@ def test_first_hundred_sentences():
     # floors a little under the measured figures (docs/speech.md), so a regression fails
     result = score(read_corpus(CORPUS, limit=100), Options()).to_dict()
     assert result["refused"] == 0
-    assert result["mora_error_rate"] <= 0.0125, result
-    assert result["sentence_accuracy"] >= 0.84, result
+    assert result["mora_error_rate"] <= 0.0115, result
+    assert result["sentence_accuracy"] >= 0.86, result
     assert result["closure_recall"] >= 0.98 and result["closure_precision"] >= 0.97, result

@@ -182,11 +182,12 @@ NANI_BEFORE = ("も", "か", "が", "を", "に", "より")
 NIHON_BEFORE = ("人", "語", "酒", "食", "海", "茶", "髪", "画", "刀", "料理", "文化", "国内", "国外", "国有")
 
 
-# 種 and 実 as the Sino-Japanese シュ and ジツ are bound: they follow a noun or a demonstrative (その
-# 種, 各種, 実に, 実は). Standing free (opening the phrase, or after a clause: まいた種は, 種が芽を, 実が
-# 成る, 実を結ぶ) they are the native nouns タネ and ミ before a particle, but for 実は and 実に
+# 種 実 風 as the Sino-Japanese シュ ジツ フウ are bound: they follow a noun or a demonstrative (その
+# 種, 各種, 実に, 実は, 日本風に). Standing free (opening the phrase, or after a clause: まいた種は, 種が
+# 芽を, 実が成る, 実を結ぶ, 風に乗って) they are the native nouns タネ ミ カゼ before a particle, but for 実は and 実に
 # (actually, truly) and 実を言うと (to tell the truth), which stay ジツ.
-FREE_NATIVE = {"種": ("シュ", "タネ", ("が", "を", "は", "も", "に")), "実": ("ジツ", "ミ", ("が", "を", "も"))}
+FREE_NATIVE = {"種": ("シュ", "タネ", ("が", "を", "は", "も", "に")), "実": ("ジツ", "ミ", ("が", "を", "も")),
+               "風": ("フー", "カゼ", ("が", "を", "は", "も", "に", "で"))}
 
 
 def _says_the_truth(words, k):
