@@ -2,8 +2,8 @@
 
 The readings follow the standard tables of Japanese counters and their sound changes (the NHK
 日本語発音アクセント新辞典 appendix on 助数詞, and the same rules as taught in Japanese grammars):
-  * a counter starting with k, s, t or h geminates after 1, 8, 10 and 100, and after 6 before k
-    and h (イッコ, ロッカイ, ハッサイ, ジュッテン, ヒャッポン, but ロクサイ); h becomes p after the geminate, and b after 3 and after
+  * a counter starting with k, s, t or h geminates after 1, 8, 10 and the hundreds, and after 6 before k
+    and h (イッコ, ロッカイ, ハッサイ, ジュッテン, ヒャッポン, ニヒャッポン, but ロクサイ); h becomes p after the geminate, and b after 3 and after
     千/万 or 何 (サンボン, センボン); 分 is p after 3 and 4 as well (サンプン, ヨンプン);
   * 4 is ヨ before 人 年 時 円 (ヨニン, ヨジ), 7 is シチ before 時 月 and 9 ク before 時 月 日
     (シチジ, クガツ, ジュウクニチ),
@@ -55,6 +55,8 @@ COUNTERS = {
     "部": ("ブ", ""), "両": ("リョウ", ""), "話": ("ワ", ""),
     # loan-word counters geminate like native ones (ジュッセント, ニジュッチーム, イットン)
     "セント": ("セント", "s"), "チーム": ("チーム", "t"), "トン": ("トン", "t"), "カロリー": ("カロリー", "k"),
+    # 石 after a number is the koku of rice (1200石 センニヒャッコク), 粒 counts grains (1-2 native)
+    "石": ("コク", "k"), "粒": ("ツブ", "t"),
 }
 LONGEST_COUNTER = max(len(c) for c in COUNTERS)
 MINUTES = ("分", "分間")
@@ -83,7 +85,7 @@ NUMBER = re.compile(r"(?:\d+[兆億万])+\d*|\d{1,3}(?:,\d{3})+(?!\d)|\d{1,3}(?:
 
 
 def _under_ten_thousand(n, last_geminates=False):
-    """0 < n < 10000 in kana; with ``last_geminates`` a final 1/6/8/10/100 becomes its geminate."""
+    """0 < n < 10000 in kana; with ``last_geminates`` a final 1/6/8/10 or hundreds becomes its geminate."""
     out = []
     thousands, rest = divmod(n, 1000)
     hundreds, rest = divmod(rest, 100)
@@ -91,8 +93,8 @@ def _under_ten_thousand(n, last_geminates=False):
     if thousands:
         out.append(THOUSANDS.get(thousands, DIGITS[thousands] + "セン"))
     if hundreds:
-        if last_geminates and hundreds == 1 and not (tens or ones):
-            out.append("ヒャッ")
+        if last_geminates and not (tens or ones):
+            out.append(HUNDREDS.get(hundreds, DIGITS[hundreds] + "ヒャク")[:-1] + "ッ")  # ニヒャッポン, サンビャッカイ
         else:
             out.append(HUNDREDS.get(hundreds, DIGITS[hundreds] + "ヒャク"))
     if tens:
@@ -143,6 +145,8 @@ def _counted(n, counter, after_month=False):
     reading, row = COUNTERS[counter]
     if counter == "人" and n in (1, 2):
         return ("ヒトリ", "フタリ")[n - 1]
+    if counter == "粒" and n in (1, 2):
+        return ("ヒトツブ", "フタツブ")[n - 1]
     if counter in ("日", "日間") and n in NATIVE_DAYS:
         return NATIVE_DAYS[n] + ("カン" if counter == "日間" else "")  # 三日間 ミッカカン
     if counter == "日" and n == 1:
