@@ -53,9 +53,10 @@ needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["
     ("早急に", "サッキュウニ", "ソーキューニ"),
     # 間 after a verb is "while", アイダ, but 間もない and あっという間 stay マ
     ("いない間に", "イナイアイダニ", "イナイアイダニ"), ("締める間", "シメルアイダ", "シメルアイダ"),
-    # 時計 voices after a noun, not after a prefix; an ordinal's 一 does not geminate; 五分五分 四六時中
+    # 時計 voices after a noun, not after a prefix; an ordinal's 一 does not geminate; 不気味 ブ; 五分五分 四六時中
     ("腕時計", "ウデドケイ", "ウデドケー"), ("反時計回り", "ハントケイマワリ", "ハントケーマワリ"),
     ("第一主題", "ダイイチシュダイ", "ダイイチシュダイ"), ("五分五分で", "ゴブゴブデ", "ゴブゴブデ"),
+    ("不気味に", "ブキミニ", "ブキミニ"), ("不器用だ", "ブキヨウダ", "ブキヨーダ"), ("不便", "フベン", "フベン"),
     ("四六時中", "シロクジチュウ", "シロクジチュー"), ("第一人者", "ダイイチニンシャ", "ダイイチニンシャ"),
     # 種 実 風 standing free are タネ ミ カゼ, bound シュ ジツ フウ; 通っ after が passes (トオッ), after に commutes
     ("まいた種は", "マイタタネワ", "マイタタネワ"), ("その種の本", "ソノシュノホン", "ソノシュノホン"),

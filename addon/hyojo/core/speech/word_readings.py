@@ -197,6 +197,10 @@ def _says_the_truth(words, k):
     return words[k].surface == "実" and after.startswith(("言", "い", "申"))
 
 
+# 不 is ブ, not フ, before these (大辞林, the NHK dictionary: 不気味 ブキミ, 不器用 ブキヨウ, 不細工
+# ブサイク); the second half keeps its own initial
+BU_BEFORE = {"気味": "キミ", "器用": "キヨウ", "細工": "サイク", "作法": "サホウ", "用心": "ヨウジン",
+             "精": "ショウ", "格好": "カッコウ", "調法": "チョウホウ", "粋": "スイ", "躾": "シツケ"}
 # 間 after a verb, an auxiliary or an adjective is アイダ, "while" (いない間, 締める間: JSUT 7 of 8;
 # the eighth is 間もない, マ), but for the idiom あっという間 (マ)
 CLAUSE_ENDS = ("動詞", "助動詞", "形容詞")
@@ -273,7 +277,7 @@ def _context_readings(words, ends_phrase=False):
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
     cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン; 入る in
     気に入る is イル; 間 after a verb is アイダ; 種 and 実 standing free are タネ and ミ; 通っ after
-    が is トオッ (passes)."""
+    が is トオッ (passes); 不 is ブ in 不気味 and its kind."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and (nxt in NANI_BEFORE or (k == len(words) - 1 and ends_phrase)):
@@ -309,6 +313,10 @@ def _context_readings(words, ends_phrase=False):
             w.said = w.spelled = FREE_NATIVE[w.surface][1]  # まいた種は タネ, 実を結ぶ ミ; その種の シュ
         elif w.surface.startswith("通") and w.said.startswith("カヨッ") and k > 0 and words[k - 1].surface == "が":
             w.said, w.spelled = "トオッ" + w.said[3:], "トオッ" + w.spelled[3:]  # 道が通って: passes, not commutes
+        elif w.surface == "不" and nxt in BU_BEFORE:
+            w.said = w.spelled = "ブ"  # 不気味 ブキミ: UniDic gives フギミ, voicing the wrong half
+            words[k + 1].spelled = BU_BEFORE[nxt]
+            words[k + 1].said = numbers.said(BU_BEFORE[nxt])
         elif w.surface == "間" and w.said == "マ" and k > 0 and words[k - 1].pos.startswith(CLAUSE_ENDS) \
                 and nxt != "も" and words[k - 1].surface not in ("言う", "いう"):
             w.said = w.spelled = "アイダ"  # いない間: while; 間もない and あっという間 stay マ
