@@ -201,6 +201,10 @@ def _says_the_truth(words, k):
 # ブサイク); the second half keeps its own initial
 BU_BEFORE = {"気味": "キミ", "器用": "キヨウ", "細工": "サイク", "作法": "サホウ", "用心": "ヨウジン",
              "精": "ショウ", "格好": "カッコウ", "調法": "チョウホウ", "粋": "スイ", "躾": "シツケ"}
+# 御 before a Sino-Japanese word is ゴ (御自由 御家族: JSUT 10 of 12), but お before these everyday ones
+# (御茶 オチャ, 御粗末 オソマツ, as the words are written お茶 お粗末)
+O_BEFORE_SINO = ("茶", "粗末", "弁当", "菓子", "化粧", "天気", "世話", "風呂", "料理", "食事", "電話", "元気",
+                 "正月", "得")
 # 間 after a verb, an auxiliary or an adjective is アイダ, "while" (いない間, 締める間: JSUT 7 of 8;
 # the eighth is 間もない, マ), but for the idiom あっという間 (マ)
 CLAUSE_ENDS = ("動詞", "助動詞", "形容詞")
@@ -296,7 +300,8 @@ def _context_readings(words, ends_phrase=False):
             w.said = w.spelled = "ナンジ"
         elif w.surface == "今日" and nxt == "で" and k + 2 < len(words) and words[k + 2].surface == "は":
             w.said, w.spelled = "コンニチ", "コンニチ"  # 今日では: nowadays
-        elif w.surface == "御" and k + 1 < len(words) and words[k + 1].origin == "和" and w.said in ("ゴ", "オン"):
+        elif w.surface == "御" and k + 1 < len(words) and w.said in ("ゴ", "オン") \
+                and (words[k + 1].origin == "和" or nxt in O_BEFORE_SINO):
             w.said = w.spelled = "オ"
         elif w.surface == "私" and w.said == "ワタクシ" and nxt not in ("ども", "共"):
             w.said = "ワタシ"  # but 私ども stays ワタクシドモ, and 私生活 シセーカツ
