@@ -83,7 +83,8 @@ LEXICAL_NUMERAL_WORDS = {"三日月": "ミカヅキ", "二人三脚": "ニニン
                          "一期一会": "イチゴイチエ", "一昨日": "オトトイ", "一昨年": "オトトシ",
                          "三つ子": "ミツゴ", "四つ子": "ヨツゴ", "五つ子": "イツツゴ", "一晩": "ヒトバン",
                          "一財産": "ヒトザイサン", "五分五分": "ゴブゴブ", "四六時中": "シロクジチュウ",
-                         "第一人者": "ダイイチニンシャ"}
+                         "第一人者": "ダイイチニンシャ", "三つ葉": "ミツバ", "四つ葉": "ヨツバ",
+                         "一か八か": "イチカバチカ"}
 LONGEST_LEXICAL = max(len(w) for w in LEXICAL_NUMERAL_WORDS)
 # a date in kanji that UniDic takes for a surname (四月一日 ワタヌキ, 八月一日 ホズミ)
 KANJI_DATE = re.compile("([〇一二三四五六七八九十]+)月([〇一二三四五六七八九十]+)日")
@@ -281,7 +282,7 @@ def _context_readings(words, ends_phrase=False):
     particle is ナニ; 他の is ホカノ; 日本 before 人 語 酒 ... is ニホン; 日 after a weekday (日曜 日,
     cut in two by UniDic) is ビ; 後に opening a phrase is ノチニ; 山 after a name is サン; 入る in
     気に入る is イル; 間 after a verb is アイダ; 種 and 実 standing free are タネ and ミ; 通っ after
-    が is トオッ (passes); 不 is ブ in 不気味 and its kind."""
+    が is トオッ (passes); 不 is ブ in 不気味 and its kind; 方 after a pronoun is ガタ."""
     for k, w in enumerate(words):
         nxt = words[k + 1].surface if k + 1 < len(words) else ""
         if w.surface == "何" and (nxt in NANI_BEFORE or (k == len(words) - 1 and ends_phrase)):
@@ -322,6 +323,8 @@ def _context_readings(words, ends_phrase=False):
             w.said = w.spelled = "ブ"  # 不気味 ブキミ: UniDic gives フギミ, voicing the wrong half
             words[k + 1].spelled = BU_BEFORE[nxt]
             words[k + 1].said = numbers.said(BU_BEFORE[nxt])
+        elif w.surface == "方" and w.said == "カタ" and k > 0 and words[k - 1].pos.startswith("代名詞"):
+            w.said = w.spelled = "ガタ"  # あなた方 アナタガタ: the plural of respect after a pronoun
         elif w.surface == "間" and w.said == "マ" and k > 0 and words[k - 1].pos.startswith(CLAUSE_ENDS) \
                 and nxt != "も" and words[k - 1].surface not in ("言う", "いう"):
             w.said = w.spelled = "アイダ"  # いない間: while; 間もない and あっという間 stay マ
