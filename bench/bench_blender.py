@@ -80,6 +80,7 @@ def main():
     block = obj.data.shape_keys.key_blocks["a"]
     coords = shape_keys.basis_positions(obj).ravel().copy()
     update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords), 60)
+    basis_read, native_pass = slider_pieces(obj, model)
     # The same face and fit with a linear model (its path is a straight line in PCA space).
     bpy.context.scene.hyojo.model_path = linear_path
     api.write_expression_keys(obj, api.load_model(linear_path))
@@ -115,9 +116,10 @@ def main():
     lines = [
         "| Hyojo in Blender %s | time | reference | time | ratio |" % bpy.app.version_string,
         "|---|---:|---|---:|---:|",
-        "| live strength-slider update, %d-vertex registered face, RBF model (%.0f%% of it outside foreach_set) "
-        "| %.2f ms | raw `foreach_set` of the same array | %.2f ms | %.2fx |"
-        % (n, 100 * (1 - raw / update), 1e3 * update, 1e3 * raw, update / raw),
+        "| live strength-slider update, %d-vertex registered face, RBF model (%.0f%% of it outside foreach_set; "
+        "of that, reading the Basis %.3f ms, the native pass %.3f ms) | %.2f ms | raw `foreach_set` of the same "
+        "array | %.2f ms | %.2fx |"
+        % (n, 100 * (1 - raw / update), 1e3 * basis_read, 1e3 * native_pass, 1e3 * update, 1e3 * raw, update / raw),
         "| the same with a linear model | %.2f ms | raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (1e3 * update_linear, 1e3 * raw_linear, update_linear / raw_linear),
         "| writing the 7 expression keys and the blink, %d-vertex template-topology face | %.2f ms "
@@ -142,6 +144,17 @@ def main():
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
         write_docs_section("blender bench", lines)
+
+
+def slider_pieces(obj, model):
+    """Best seconds of a slider move's two own pieces: reading the Basis, and the native pass that
+    writes the key's coordinates into the arrays the slider keeps."""
+    from hyojo.api import face as face_api
+    fit = face_api.binding_of(obj)
+    basis = shape_keys.basis_positions(obj, writable=False)
+    out, scratch = face_api._slider_arrays(obj, model, basis)
+    return (best_of(lambda: shape_keys.basis_positions(obj, writable=False), 200),
+            best_of(lambda: face_api._key_positions(model, fit, "a", 1.5, basis, out, scratch), 200))
 
 
 def fit_against_full_schedule(obj, model, landmarks):

@@ -127,3 +127,58 @@ def test_slider_sees_the_basis_after_an_edit(scene, mesh_db, model_path):
     shape_keys.read_basis(obj)
     api.update_expression_key(obj, model, "a", 1.5)
     np.testing.assert_allclose(key_positions(obj, "a"), script + d, atol=1e-4)
+
+
+@pytest.mark.parametrize("basis_read", ["in place", "cached"])
+def test_the_slider_key_is_a_fresh_computation_after_edits(scene, mesh_db, mesh_db_dir, model_path, monkeypatch,
+                                                           basis_read):
+    """Every slider move's key is bit for bit what a computation from nothing gives (the Basis read
+    afresh from Blender, fresh arrays): after moves, after an edit in edit mode, and after a script
+    writes the vertices. Read in place, a script writing the Basis key alone is seen too; the cached
+    read (Blender versions whose keys are not one packed array) needs read_basis then."""
+    import bmesh
+    import hyojo.api as api
+    from hyojo.api import face as face_api
+    from hyojo.blender import key_views
+    if basis_read == "cached":
+        monkeypatch.setattr(key_views, "key_view", lambda block: None)
+    model = api.load_model(model_path)
+    obj = face_object(mesh_db, remesh=True)
+    landmarks, _ = read_landmarks_json(os.path.join(mesh_db_dir, HELD_OUT, "neutral.landmarks.json"))
+    api.add_expression_shape_keys(obj, model, landmarks=landmarks)
+
+    def slider_matches_a_fresh_computation(strength):
+        assert api.update_expression_key(obj, model, "a", strength)
+        fresh = face_api._key_positions(model, face_api.binding_of(obj), "a", strength, shape_keys.read_basis(obj))
+        np.testing.assert_array_equal(key_positions(obj, "a"), fresh)
+        return fresh
+
+    for strength in (1.0, 2.0, 0.5, 2.0):
+        before = slider_matches_a_fresh_computation(strength)
+    # Edit mode on the Basis: every vertex 1 mm up, as an artist's grab would.
+    obj.active_shape_key_index = 0
+    bpy.ops.object.mode_set(mode="EDIT")
+    bm = bmesh.from_edit_mesh(obj.data)
+    bmesh.ops.translate(bm, vec=(0.0, 0.0, 1.0), verts=bm.verts[:])
+    bmesh.update_edit_mesh(obj.data)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    after = slider_matches_a_fresh_computation(2.0)
+    np.testing.assert_allclose(after - before, np.broadcast_to([0.0, 0.0, 1.0], after.shape), atol=1e-4)
+    # A script moving the vertices (the Basis key keeps its points): still the key's own Basis.
+    vertices = np.empty(3 * len(obj.data.vertices), np.float32)
+    obj.data.vertices.foreach_get("co", vertices)
+    obj.data.vertices.foreach_set("co", vertices + np.float32(0.5))
+    slider_matches_a_fresh_computation(1.5)
+    # A script writing the Basis key alone.
+    basis = shape_keys.read_basis(obj) if basis_read == "cached" else _key_basis(obj)
+    obj.data.shape_keys.reference_key.data.foreach_set("co", (basis - np.float32(0.25)).ravel())
+    if basis_read == "cached":
+        shape_keys.read_basis(obj)
+    slider_matches_a_fresh_computation(1.5)
+
+
+def _key_basis(obj):
+    co = np.empty(3 * len(obj.data.vertices), np.float32)
+    obj.data.shape_keys.reference_key.data.foreach_get("co", co)
+    return co.reshape(-1, 3)
+

@@ -13,16 +13,20 @@ void bind_key_positions(py::module_& m) {
       "expression_key_positions",
       [](const Model& model, const std::string& expression, double strength, const CArray<float>& basis,
          const CArray<float>& frame, py::array_t<float, py::array::c_style> out, const py::object& bound_vertices,
-         const py::object& bound_weights, const py::object& falloff) {
+         const py::object& bound_weights, const py::object& falloff, const py::object& scratch_buffer) {
         // Views with three fixed columns, so the core's Ref<RowMatrixX3f> arguments copy nothing.
         const Eigen::Map<const RowMatrixX3f> b(basis.data(), view_rows(basis, 3, "basis").rows(), 3);
         if (frame.size() != 9) throw Error("frame: expected a (3, 3) array");
         const Eigen::Matrix3f f = view_rows(frame, 3, "frame");
         if (out.ndim() != 2 || out.shape(1) != 3) throw Error("out: expected an (N, 3) float32 array");
         Eigen::Map<RowMatrixX3f> target(out.mutable_data(), out.shape(0), 3);
-        // The template's displacement lives in a numpy buffer: inside Blender (jemalloc) a fresh C++
-        // heap block of this size costs more than the whole computation.
-        py::array_t<float> scratch(3 * static_cast<py::ssize_t>(model.vertex_count));
+        // The template's displacement lives in a numpy buffer, the caller's when given (a slider
+        // keeps one between moves): inside Blender (jemalloc) a fresh C++ heap block of this size
+        // costs more than the whole computation.
+        py::array_t<float, py::array::c_style> scratch =
+            scratch_buffer.is_none() ? py::array_t<float, py::array::c_style>(3 * static_cast<py::ssize_t>(model.vertex_count))
+                                     : scratch_buffer.cast<py::array_t<float, py::array::c_style>>();
+        if (!scratch.writeable()) throw Error("scratch: expected a writable float32 array");
         Eigen::Map<Eigen::VectorXf> d(scratch.mutable_data(), scratch.size());
         if (bound_vertices.is_none()) {
           expression_key_positions(model, expression, strength, f, RowMatrixXi(0, 3), RowMatrixX3f(0, 3),
@@ -39,6 +43,6 @@ void bind_key_positions(py::module_& m) {
       },
       py::arg("model"), py::arg("expression"), py::arg("strength"), py::arg("basis"), py::arg("frame"),
       py::arg("out"), py::arg("bound_vertices") = py::none(), py::arg("bound_weights") = py::none(),
-      py::arg("falloff") = py::none(),
+      py::arg("falloff") = py::none(), py::arg("scratch") = py::none(),
       "out = basis + the expression's displacement at `strength`, framed and carried across the face's binding.");
 }

@@ -117,10 +117,12 @@ def _read_face_pack_quietly():
         pass
 
 
-def _key_positions(model, fit, expression, strength, basis):
-    """basis + the expression's displacement carried onto the face, in one native pass."""
+def _key_positions(model, fit, expression, strength, basis, out=None, scratch=None):
+    """basis + the expression's displacement carried onto the face, in one native pass (into `out`
+    and with `scratch` when given, see Model.key_positions)."""
     binding = None if fit.kind == "template" else (fit.vertices, fit.weights, fit.falloff)
-    return model.key_positions(expression, strength, basis, fit.frame, np.empty_like(basis), binding)
+    out = np.empty(basis.shape, np.float32) if out is None else out
+    return model.key_positions(expression, strength, basis, fit.frame, out, binding, scratch)
 
 
 # The face pack's blink on a model's template, by model (computing it takes a similarity fit of the
@@ -138,14 +140,31 @@ def _blink(model):
     return cached[1]
 
 
+# The slider's output and working arrays, by mesh, reused from one move to the next: a drag is
+# hundreds of moves, and fresh arrays of the face's size cost a tenth of the arithmetic.
+_slider_buffers = {}
+
+
+def _slider_arrays(obj, model, basis):
+    """(out like basis, scratch of 3 x the template's vertices), kept for the next move."""
+    uid = _mesh_key(obj)
+    kept = _slider_buffers.get(uid)
+    if kept is None or kept[0].shape != basis.shape or kept[1].size != 3 * model.vertex_count:
+        if len(_slider_buffers) >= 16:   # a few faces in a scene; beyond, start afresh
+            _slider_buffers.clear()
+        kept = _slider_buffers[uid] = (np.empty(basis.shape, np.float32), np.empty(3 * model.vertex_count, np.float32))
+    return kept
+
+
 def update_expression_key(obj, model, expression, strength, naming="hyojo"):
-    """Rewrites one expression's key for a new strength (the live slider): one read of the mesh's
-    vertex positions (the Basis comes from shape_keys' cache), one native pass, one foreach_set."""
+    """Rewrites one expression's key for a new strength (the live slider): the Basis read in place
+    (shape_keys.basis_positions), one native pass into arrays kept between moves, one foreach_set."""
     fit = binding_of(obj)
     name = key_names(naming)[expression]
-    if fit is None or name not in shape_keys.hyojo_key_names(obj):
+    if fit is None or not shape_keys.is_hyojo_key(obj, name):
         return False
     basis = shape_keys.basis_positions(obj, writable=False)
-    shape_keys.set_key_positions(obj, name, _key_positions(model, fit, expression, strength, basis))
+    positions = _key_positions(model, fit, expression, strength, basis, *_slider_arrays(obj, model, basis))
+    shape_keys.set_key_positions(obj, name, positions)
     face_parts.refresh_part_keys(obj, [name])
     return True

@@ -15,7 +15,10 @@ REGISTRATION_SHARE = 0.9
 def load_model(path):
     """Load a .hyojo model (cached by path and modification time)."""
     path = os.path.abspath(bpy_path(path))
-    stamp = os.path.getmtime(path) if os.path.exists(path) else None
+    try:   # one stat: a slider move asks this every time
+        stamp = os.path.getmtime(path)
+    except OSError:
+        stamp = None
     cached = _models.get(path)
     if cached is None or cached[0] != stamp:
         _models[path] = (stamp, Model.load(path))

@@ -5,7 +5,7 @@ The names of the keys Hyojo made are kept on the object's Key datablock (custom 
 """
 import numpy as np
 
-from . import mesh_arrays
+from . import key_views, mesh_arrays
 
 TAG = "hyojo_keys"
 
@@ -17,11 +17,19 @@ def hyojo_key_names(obj):
     return [n for n in key[TAG] if n in key.key_blocks]
 
 
-# The Basis key's coordinates, kept per mesh while the mesh's own vertex positions stay the same:
+def is_hyojo_key(obj, name):
+    """Whether `name` is one of the keys Hyojo made on obj (hyojo_key_names without the list)."""
+    key = obj.data.shape_keys
+    return key is not None and TAG in key and name in key[TAG] and name in key.key_blocks
+
+
+# The Basis key's coordinates are read through key_views' view of Blender's own array where it is
+# packed (every Blender so far): always the key as it is now, so an edit in edit mode, sculpting,
+# undo or a script writing the vertices or the Basis alone is seen by the next slider move, at no
+# copy. Elsewhere they are kept per mesh while the mesh's own vertex positions stay the same:
 # Blender reads a key's coordinates one point at a time (as slowly as foreach_set writes them), the
-# vertex positions as one array, about 20x faster. Edit mode, sculpting, undo and a script moving
-# vertices all change the vertex positions; a script that writes the Basis key's data alone calls
-# read_basis (as fitting a face does) so the next slider move sees it.
+# vertex positions as one array, about 20x faster; a script that writes the Basis key's data alone
+# then calls read_basis (as fitting a face does) so the next slider move sees it.
 _basis_cache = {}
 _BASIS_CACHE_MESHES = 16  # a few faces in a scene; beyond, start afresh
 
@@ -32,10 +40,14 @@ def _id_key(data_block):
 
 def basis_positions(obj, writable=True):
     """The reference (neutral) shape the expressions are offsets from: a fresh (N, 3) array, or with
-    writable=False the cached one itself, read-only (the slider's path: no copy)."""
+    writable=False a read-only one that may be Blender's own array (the slider's path: no copy),
+    good until the object's keys next change."""
     key = obj.data.shape_keys
     if key is None:
         return mesh_arrays.vertex_positions(obj.data)
+    view = key_views.key_view(key.reference_key)
+    if view is not None:
+        return view.copy() if writable else view
     vertices = mesh_arrays.vertex_positions(obj.data)
     cached = _basis_cache.get(_basis_id(obj))
     if cached is None or not np.array_equal(cached[0], vertices):

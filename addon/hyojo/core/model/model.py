@@ -106,14 +106,16 @@ class Model:
         the curved transfer path, so it is not p * D."""
         return native_call(self._m.displacement_at, self._expression(expression), float(strength), float(progress))
 
-    def key_positions(self, expression, strength, basis, frame, out, binding=None):
+    def key_positions(self, expression, strength, basis, frame, out, binding=None, scratch=None):
         """out[:] = basis + D(expr, q) carried onto a face, in one native pass, and returns out:
         `frame` (3, 3) turns the model's frame into the face's; `binding` (bound vertices (N, 3) int32,
         weights (N, 3), falloff (N,)) carries it across a face of another topology, None for the
-        template's own. `basis` and `out` are (N, 3) float32; out may be basis."""
-        args = () if binding is None else tuple(binding)
+        template's own. `basis` and `out` are (N, 3) float32; out may be basis. `scratch`, a float32
+        array of 3 x the template's vertices, is the pass's working space when given (a slider keeps
+        one between moves), else the pass allocates its own."""
+        bound = (None, None, None) if binding is None else tuple(binding)
         native_call(native.load().expression_key_positions, self._m, self._expression(expression), float(strength),
-                    basis, frame, out, *args)
+                    basis, frame, out, *bound, scratch)
         return out
 
     def generate(self, face, expression, strength=1.0):

@@ -16,7 +16,8 @@ def _update_strength(expression):
             context.scene.hyojo.model_error = "The %s slider did nothing: %s" % (expression, error)
             print("Hyojo: strength update failed: %s" % error)
         else:
-            context.scene.hyojo.model_error = ""
+            if context.scene.hyojo.model_error:   # unchanged, no write: a drag is hundreds of moves
+                context.scene.hyojo.model_error = ""
     return update
 
 

@@ -11,8 +11,8 @@ namespace hyojo {
 // it across the binding: face vertex i takes falloff(i) * sum_b bound_weights(i, b) *
 // D(bound_vertices(i, b)). A face in the template's own topology passes 0 bound rows.
 // One pass over the K basis rows into `scratch` (3V floats: the caller's, so a slider move
-// allocates nothing here; no BLAS call, whose threads wake slowly on a busy machine) and one over
-// the face; `out` may be `basis` itself.
+// allocates nothing here; no BLAS call, whose threads wake slowly on a busy machine), framed there,
+// and one over the face; `out` may be `basis` itself.
 void expression_key_positions(const Model& model, const std::string& expression, double q,
                               const Eigen::Ref<const Eigen::Matrix3f>& frame,
                               const Eigen::Ref<const RowMatrixXi>& bound_vertices,

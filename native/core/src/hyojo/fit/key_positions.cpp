@@ -5,6 +5,52 @@
 #include "hyojo/fit/face_fit.hpp"
 
 namespace hyojo {
+namespace {
+
+// d_j <- F d_j for each template vertex j: framing the template's V rows before they are carried
+// costs less than framing the face's N (an artist's mesh has N ~ 2V), and carrying is linear.
+void frame_rows(const Eigen::Matrix3f& frame, Eigen::Ref<RowMatrixX3f> d) {
+  const Eigen::Matrix3f Ft = frame.transpose();
+  for (Eigen::Index j = 0; j < d.rows(); ++j) {
+    const Eigen::RowVector3f row = d.row(j);
+    d.row(j) = row * Ft;
+  }
+}
+
+// out_i = basis_i + m_i, m_i the framed displacement at face vertex i (its own template vertex's,
+// or carried across the binding). A template on arrays packed in rows of three (the bindings'
+// numpy arrays), so every index is a compile-time multiple of 3, or on any strided Ref. False when
+// the binding names a vertex outside the template.
+template <class Vertices, class Weights, class Falloff, class Basis, class Out>
+bool add_displacement(const Vertices& bound_vertices, const Weights& bound_weights, const Falloff& falloff,
+                      const Eigen::Map<const RowMatrixX3f>& d, const Basis& basis, Out& out) {
+  const Eigen::Index n = basis.rows();
+  const auto v = static_cast<unsigned>(d.rows());
+  if (bound_vertices.rows() == 0) {
+    for (Eigen::Index i = 0; i < n; ++i) out.row(i) = basis.row(i) + d.row(i);
+    return true;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    // One well-predicted branch for the three indices (negative ones wrap past v).
+    if ((static_cast<unsigned>(bound_vertices(i, 0)) >= v) | (static_cast<unsigned>(bound_vertices(i, 1)) >= v) |
+        (static_cast<unsigned>(bound_vertices(i, 2)) >= v))
+      return false;
+    out.row(i) = basis.row(i) + falloff[i] * carried_value(bound_vertices, bound_weights, d, i);
+  }
+  return true;
+}
+
+template <class M>
+bool packed_rows(const M& m) {
+  return m.rows() == 0 || m.outerStride() == 3;
+}
+
+template <class T>
+Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 3, Eigen::RowMajor>> packed(const T* data, Eigen::Index rows) {
+  return {data, rows, 3};
+}
+
+}  // namespace
 
 void expression_key_positions(const Model& model, const std::string& expression, double q,
                               const Eigen::Ref<const Eigen::Matrix3f>& frame,
@@ -28,19 +74,22 @@ void expression_key_positions(const Model& model, const std::string& expression,
   if (scratch.size() != 3 * v) throw Error("key positions: the scratch array must hold 3 x the template's vertices");
   scratch.setZero();
   model.add_target_displacement(expression, q, scratch);
+  frame_rows(frame, Eigen::Map<RowMatrixX3f>(scratch.data(), v, 3));
   const Eigen::Map<const RowMatrixX3f> d(scratch.data(), v, 3);
-  const Eigen::Matrix3f& F = frame;
-  // out_i = basis_i + F m_i, m_i the displacement at face vertex i; fixed-size, no temporaries.
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (bound)
-      for (int b = 0; b < 3; ++b)
-        if (bound_vertices(i, b) < 0 || bound_vertices(i, b) >= v)
-          throw Error("key positions: the face's binding names a vertex outside the model's template; fit the "
-                      "face again");
-    const Eigen::RowVector3f m =
-        bound ? Eigen::RowVector3f(falloff[i] * carried_value(bound_vertices, bound_weights, d, i)) : d.row(i);
-    out.row(i) = basis.row(i) + m * F.transpose();
+  const bool packed_arrays = packed_rows(bound_vertices) && packed_rows(bound_weights) && packed_rows(basis) &&
+                             packed_rows(out) && (!bound || bound_vertices.cols() == 3);
+  bool in_range;
+  if (packed_arrays) {
+    Eigen::Map<RowMatrixX3f> packed_out(out.data(), n, 3);
+    const Eigen::Map<const Eigen::VectorXf> packed_falloff(falloff.data(), falloff.size());
+    in_range = add_displacement(packed(bound_vertices.data(), bound_vertices.rows()),
+                                packed(bound_weights.data(), bound_weights.rows()), packed_falloff, d,
+                                packed(basis.data(), n), packed_out);
+  } else {
+    in_range = add_displacement(bound_vertices, bound_weights, falloff, d, basis, out);
   }
+  if (!in_range)
+    throw Error("key positions: the face's binding names a vertex outside the model's template; fit the face again");
 }
 
 }  // namespace hyojo
