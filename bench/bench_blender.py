@@ -25,6 +25,10 @@ from hyojo.core.model.database import load_database, read_landmarks_json  # noqa
 from hyojo.core.model.model import build_model  # noqa: E402
 
 
+# Slider moves timed per row: the best of many, as a loaded machine leaves few undisturbed ones.
+SLIDER_MOVES = 200
+
+
 def slider_moves(obj, prop):
     """A slider move on `obj` alternating between two strengths, as a drag does."""
     state = {"q": 1.0}
@@ -79,13 +83,20 @@ def main():
 
     block = obj.data.shape_keys.key_blocks["a"]
     coords = shape_keys.basis_positions(obj).ravel().copy()
-    update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords), 60)
+    update, raw = paired_best(slider_moves(obj, "strength_a"), lambda: block.data.foreach_set("co", coords),
+                              SLIDER_MOVES)
     basis_read, native_pass = slider_pieces(obj, model)
+    # The path of models with more modes than FACE_SPACE_MODES, on the same face and model.
+    from hyojo.api import face as face_api
+    kept_modes, face_api.FACE_SPACE_MODES = face_api.FACE_SPACE_MODES, -1
+    update_carried, raw_carried = paired_best(slider_moves(obj, "strength_a"),
+                                              lambda: block.data.foreach_set("co", coords), SLIDER_MOVES)
+    face_api.FACE_SPACE_MODES = kept_modes
     # The same face and fit with a linear model (its path is a straight line in PCA space).
     bpy.context.scene.hyojo.model_path = linear_path
     api.write_expression_keys(obj, api.load_model(linear_path))
     update_linear, raw_linear = paired_best(slider_moves(obj, "strength_a"),
-                                            lambda: block.data.foreach_set("co", coords), 60)
+                                            lambda: block.data.foreach_set("co", coords), SLIDER_MOVES)
     bpy.context.scene.hyojo.model_path = model_path
 
     # Writing the 7 expression keys and the blink on a template-topology face (through its fit) vs
@@ -116,10 +127,14 @@ def main():
     lines = [
         "| Hyojo in Blender %s | time | reference | time | ratio |" % bpy.app.version_string,
         "|---|---:|---|---:|---:|",
-        "| live strength-slider update, %d-vertex registered face, RBF model (%.0f%% of it outside foreach_set; "
-        "of that, reading the Basis %.3f ms, the native pass %.3f ms) | %.2f ms | raw `foreach_set` of the same "
-        "array | %.2f ms | %.2fx |"
-        % (n, 100 * (1 - raw / update), 1e3 * basis_read, 1e3 * native_pass, 1e3 * update, 1e3 * raw, update / raw),
+        "| live strength-slider update, %d-vertex registered face, RBF model, K=%d, %s (%.0f%% of it outside "
+        "foreach_set; of that, reading the Basis %.3f ms, the native pass %.3f ms) | %.2f ms | raw `foreach_set` "
+        "of the same array | %.2f ms | %.2fx |"
+        % (n, model.components, key_path(model), 100 * (1 - raw / update), 1e3 * basis_read, 1e3 * native_pass,
+           1e3 * update, 1e3 * raw, update / raw),
+        "| the same, the displacement carried every move (the path of models with more than %d modes) | %.2f ms "
+        "| raw `foreach_set` of the same array | %.2f ms | %.2fx |"
+        % (face_api.FACE_SPACE_MODES, 1e3 * update_carried, 1e3 * raw_carried, update_carried / raw_carried),
         "| the same with a linear model | %.2f ms | raw `foreach_set` of the same array | %.2f ms | %.2fx |"
         % (1e3 * update_linear, 1e3 * raw_linear, update_linear / raw_linear),
         "| writing the 7 expression keys and the blink, %d-vertex template-topology face | %.2f ms "
@@ -144,6 +159,12 @@ def main():
     print("\n".join(lines))
     if "--write-docs" in sys.argv:
         write_docs_section("blender bench", lines)
+
+
+def key_path(model):
+    from hyojo.api import face as face_api
+    return ("the model's rows kept in the face's space" if model.components <= face_api.FACE_SPACE_MODES
+            else "the displacement carried every move")
 
 
 def slider_pieces(obj, model):

@@ -129,19 +129,23 @@ def test_slider_sees_the_basis_after_an_edit(scene, mesh_db, model_path):
     np.testing.assert_allclose(key_positions(obj, "a"), script + d, atol=1e-4)
 
 
-@pytest.mark.parametrize("basis_read", ["in place", "cached"])
+@pytest.mark.parametrize("basis_read,key_path", [("in place", "face space"), ("in place", "carried"),
+                                                 ("cached", "face space")])
 def test_the_slider_key_is_a_fresh_computation_after_edits(scene, mesh_db, mesh_db_dir, model_path, monkeypatch,
-                                                           basis_read):
+                                                           basis_read, key_path):
     """Every slider move's key is bit for bit what a computation from nothing gives (the Basis read
-    afresh from Blender, fresh arrays): after moves, after an edit in edit mode, and after a script
-    writes the vertices. Read in place, a script writing the Basis key alone is seen too; the cached
-    read (Blender versions whose keys are not one packed array) needs read_basis then."""
+    afresh from Blender, fresh arrays, the model's rows carried afresh): after moves, after an edit
+    in edit mode, and after a script writes the vertices. Read in place, a script writing the Basis
+    key alone is seen too; the cached read (Blender versions whose keys are not one packed array)
+    needs read_basis then. Both key paths (rows kept in the face's space for small K, or D carried
+    every move) are checked."""
     import bmesh
     import hyojo.api as api
     from hyojo.api import face as face_api
     from hyojo.blender import key_views
     if basis_read == "cached":
         monkeypatch.setattr(key_views, "key_view", lambda block: None)
+    monkeypatch.setattr(face_api, "FACE_SPACE_MODES", 10 ** 6 if key_path == "face space" else 0)
     model = api.load_model(model_path)
     obj = face_object(mesh_db, remesh=True)
     landmarks, _ = read_landmarks_json(os.path.join(mesh_db_dir, HELD_OUT, "neutral.landmarks.json"))
@@ -149,6 +153,7 @@ def test_the_slider_key_is_a_fresh_computation_after_edits(scene, mesh_db, mesh_
 
     def slider_matches_a_fresh_computation(strength):
         assert api.update_expression_key(obj, model, "a", strength)
+        face_api._carried_rows.clear()
         fresh = face_api._key_positions(model, face_api.binding_of(obj), "a", strength, shape_keys.read_basis(obj))
         np.testing.assert_array_equal(key_positions(obj, "a"), fresh)
         return fresh
@@ -182,3 +187,28 @@ def _key_basis(obj):
     obj.data.shape_keys.reference_key.data.foreach_get("co", co)
     return co.reshape(-1, 3)
 
+
+def test_both_key_paths_give_the_same_keys(scene, mesh_db, model_path, monkeypatch):
+    """The rows kept in the face's space and the displacement carried every move are the same sum
+    in another order: their keys agree to float rounding, on a bound face, for RBF and linear models."""
+    import hyojo.api as api
+    from hyojo.api import face as face_api
+    from hyojo.core.fit.face_fit import FaceBinding
+    from hyojo.core.model.model import build_model
+    rbf = api.load_model(model_path)
+    bound = face_object(mesh_db, "bound", remesh=True)
+    bound.shape_key_add(name="Basis")
+    n = len(bound.data.vertices)
+    rng = np.random.default_rng(1)
+    weights = rng.random((n, 3)).astype(np.float32)
+    fit = FaceBinding("surface", np.array([[0, 0, 2], [2, 0, 0], [0, 2, 0]], np.float32),
+                      rng.integers(0, rbf.vertex_count, (n, 3)).astype(np.int32),
+                      weights / weights.sum(axis=1, keepdims=True), rng.random(n).astype(np.float32))
+    basis = shape_keys.basis_positions(bound)
+    for model in (rbf, build_model(mesh_db.without([HELD_OUT]), method="linear")):
+        keys = {}
+        for modes in (10 ** 6, 0):
+            monkeypatch.setattr(face_api, "FACE_SPACE_MODES", modes)
+            keys[modes] = [face_api._key_positions(model, fit, e, q, basis) for e, q in (("a", 1.7), ("smile_open", -0.5))]
+        for rows, carried in zip(keys[10 ** 6], keys[0]):
+            np.testing.assert_allclose(rows, carried, atol=2e-5)

@@ -90,3 +90,34 @@ TEST(KeyPositions, RejectsMismatchedShapes) {
                                         some_basis(m.vertex_count), short_scratch, template_out),
                Error);
 }
+
+TEST(KeyPositions, FaceSpaceRowsGiveTheCarriedKeys) {
+  // The rows carried once and combined per strength: the same keys as carrying D each time.
+  const Model& m = test_data::shared_model();
+  const Eigen::Index n = 40;
+  RowMatrixXi vertices(n, 3);
+  RowMatrixX3f weights(n, 3);
+  Eigen::VectorXf falloff(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    vertices.row(i) << int(i % m.vertex_count), int((5 * i + 1) % m.vertex_count), int((11 * i + 3) % m.vertex_count);
+    weights.row(i) << 0.6f, 0.1f, 0.3f;
+    falloff[i] = 1.f - float(i) / float(n);
+  }
+  const RowMatrixX3f basis = some_basis(n);
+  const Eigen::Matrix3f frame = some_frame();
+  const RowMatrixXf rows = carried_model_rows(m, frame, n, vertices, weights, falloff);
+  ASSERT_EQ(rows.rows(), m.pca.basis.rows() + 1);
+  Eigen::VectorXf scratch(3 * m.vertex_count);
+  for (double q : {-0.5, 1.0, 2.5}) {
+    RowMatrixX3f carried(n, 3), from_rows(n, 3);
+    expression_key_positions(m, "e", q, frame, vertices, weights, falloff, basis, scratch, carried);
+    face_space_key_positions(m, "e", q, rows, basis, from_rows);
+    EXPECT_LT((from_rows - carried).cwiseAbs().maxCoeff(), 1e-3f) << q;
+  }
+  RowMatrixX3f out = basis;  // "neutral" leaves the basis, in place too
+  face_space_key_positions(m, "neutral", 1.0, rows, out, out);
+  EXPECT_EQ((out - basis).cwiseAbs().maxCoeff(), 0.f);
+  RowMatrixX3f short_out(n - 1, 3);
+  EXPECT_THROW(face_space_key_positions(m, "e", 1.0, rows, basis, short_out), Error);
+  EXPECT_THROW(face_space_key_positions(m, "e", 1.0, rows.topRows(1), basis, out), Error);
+}

@@ -117,12 +117,34 @@ def _read_face_pack_quietly():
         pass
 
 
+# Up to this many PCA modes, a face keeps the model's rows carried onto it and a key is one
+# streaming pass over K+2 arrays of the face's size; beyond, carrying D on every move reads less
+# (the K template rows, then the binding's gather). Both give the key to float rounding; a face
+# takes one or the other for every key, so a slider move and a fresh write agree to the bit.
+FACE_SPACE_MODES = 6
+_carried_rows = {}
+
+
 def _key_positions(model, fit, expression, strength, basis, out=None, scratch=None):
     """basis + the expression's displacement carried onto the face, in one native pass (into `out`
     and with `scratch` when given, see Model.key_positions)."""
     binding = None if fit.kind == "template" else (fit.vertices, fit.weights, fit.falloff)
     out = np.empty(basis.shape, np.float32) if out is None else out
+    if model.components <= FACE_SPACE_MODES:
+        rows = _rows_carried_onto(model, fit, binding, len(basis))
+        return model.key_positions_from_rows(expression, strength, rows, basis, out)
     return model.key_positions(expression, strength, basis, fit.frame, out, binding, scratch)
+
+
+def _rows_carried_onto(model, fit, binding, face_vertices):
+    """The model's rows carried onto the face, kept while the model and the fit are the same objects
+    (a new fit or a reloaded model is a new object)."""
+    kept = _carried_rows.get((id(model), id(fit)))
+    if kept is None or kept[0] is not model or kept[1] is not fit or kept[2].shape[1] != 3 * face_vertices:
+        if len(_carried_rows) >= 16:   # a few faces and models in a scene; beyond, start afresh
+            _carried_rows.clear()
+        kept = _carried_rows[(id(model), id(fit))] = (model, fit, model.carried_rows(fit.frame, face_vertices, binding))
+    return kept[2]
 
 
 # The face pack's blink on a model's template, by model (computing it takes a similarity fit of the

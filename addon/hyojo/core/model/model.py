@@ -35,6 +35,11 @@ class Model:
         return self._m.vertex_count
 
     @property
+    def components(self):
+        """K, the number of PCA modes."""
+        return self._m.components
+
+    @property
     def expressions(self):
         return list(self._m.expressions)
 
@@ -116,6 +121,19 @@ class Model:
         bound = (None, None, None) if binding is None else tuple(binding)
         native_call(native.load().expression_key_positions, self._m, self._expression(expression), float(strength),
                     basis, frame, out, *bound, scratch)
+        return out
+
+    def carried_rows(self, frame, face_vertices, binding=None):
+        """(K+1, 3N) float32: the mean displacement and the K basis rows framed and carried onto a
+        face (frame and binding as for key_positions), for key_positions_from_rows."""
+        bound = (None, None, None) if binding is None else tuple(binding)
+        return native_call(native.load().carried_model_rows, self._m, frame, int(face_vertices), *bound)
+
+    def key_positions_from_rows(self, expression, strength, rows, basis, out):
+        """As key_positions, from carried_rows' rows: one streaming pass over K+2 arrays of the face's
+        size, cheaper than carrying the displacement on every call when K is small."""
+        native_call(native.load().face_space_key_positions, self._m, self._expression(expression), float(strength),
+                    rows, basis, out)
         return out
 
     def generate(self, face, expression, strength=1.0):

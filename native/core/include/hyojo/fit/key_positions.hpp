@@ -21,4 +21,19 @@ void expression_key_positions(const Model& model, const std::string& expression,
                               const Eigen::Ref<const RowMatrixX3f>& basis, Eigen::Ref<Eigen::VectorXf> scratch,
                               Eigen::Ref<RowMatrixX3f> out);
 
+// The same keys in the face's own space, for models with few modes: row 0 the mean displacement
+// S-bar framed and carried onto the face, row k the basis row U_k carried the same way ((K+1) x
+// 3N). Carrying is linear, so a key is then basis + row 0 + sum_k c_k row k, c the expression's K
+// coefficients at q: one streaming pass over K+2 arrays of the face's size, with no gather, which
+// for K up to about 6 reads less memory than carrying D on every move.
+RowMatrixXf carried_model_rows(const Model& model, const Eigen::Ref<const Eigen::Matrix3f>& frame,
+                               Eigen::Index face_vertices, const Eigen::Ref<const RowMatrixXi>& bound_vertices,
+                               const Eigen::Ref<const RowMatrixX3f>& bound_weights,
+                               const Eigen::Ref<const Eigen::VectorXf>& falloff);
+
+// out = basis + rows(0) + sum_k c_k rows(k) (rows from carried_model_rows); `out` may be `basis`.
+void face_space_key_positions(const Model& model, const std::string& expression, double q,
+                              const Eigen::Ref<const RowMatrixXf>& rows, const Eigen::Ref<const RowMatrixX3f>& basis,
+                              Eigen::Ref<RowMatrixX3f> out);
+
 }  // namespace hyojo

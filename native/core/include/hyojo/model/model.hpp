@@ -46,6 +46,8 @@ struct Model {
 
   // D(expr, q) = S-bar + U (f-bar + offset(q)): the displacement from neutral (3V).
   Eigen::VectorXf target_displacement(const std::string& expression, double q) const;
+  // The K PCA coefficients of D(expr, q) beyond the mean: f-bar + offset(q) (expression: an index).
+  Eigen::VectorXf target_coefficients(int expression, double q) const;
   // out += D(expr, q), without temporaries: the hot path of generation and live sliders.
   void add_target_displacement(const std::string& expression, double q, Eigen::Ref<Eigen::VectorXf> out) const;
   // The displacement at progress p in [0, 1] of the way from neutral to D(expr, q):
@@ -63,5 +65,10 @@ struct Model {
 };
 
 Model build_model(const TrainingSet& data, const BuildOptions& options);
+
+// out[0, dims) += mean + sum_k c_k basis_k (basis: k_count rows of dims floats), one pass over out
+// blocked so a block stays in L1 across the rows; compiled for AVX2+FMA too, picked at run time.
+void add_mean_and_combination(const float* mean, const float* basis, const float* c, Eigen::Index k_count,
+                              float* out, Eigen::Index dims);
 
 }  // namespace hyojo

@@ -50,15 +50,12 @@ Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 3, Eigen::RowMajor>> packed(co
   return {data, rows, 3};
 }
 
-}  // namespace
-
-void expression_key_positions(const Model& model, const std::string& expression, double q,
-                              const Eigen::Ref<const Eigen::Matrix3f>& frame,
-                              const Eigen::Ref<const RowMatrixXi>& bound_vertices,
-                              const Eigen::Ref<const RowMatrixX3f>& bound_weights,
-                              const Eigen::Ref<const Eigen::VectorXf>& falloff,
-                              const Eigen::Ref<const RowMatrixX3f>& basis, Eigen::Ref<Eigen::VectorXf> scratch,
-                              Eigen::Ref<RowMatrixX3f> out) {
+// Checks the face's arrays, then out = basis + carry(F d) for the template displacement in
+// `scratch` (3V floats, framed in place).
+void carry_framed(const Model& model, const Eigen::Ref<const Eigen::Matrix3f>& frame,
+                  const Eigen::Ref<const RowMatrixXi>& bound_vertices, const Eigen::Ref<const RowMatrixX3f>& bound_weights,
+                  const Eigen::Ref<const Eigen::VectorXf>& falloff, const Eigen::Ref<const RowMatrixX3f>& basis,
+                  Eigen::Ref<Eigen::VectorXf> scratch, Eigen::Ref<RowMatrixX3f> out) {
   const Eigen::Index n = basis.rows(), v = model.vertex_count;
   const bool bound = bound_vertices.rows() > 0;
   if (out.rows() != n)
@@ -72,8 +69,6 @@ void expression_key_positions(const Model& model, const std::string& expression,
     throw Error("key positions: the face's binding has " + std::to_string(bound_vertices.rows()) +
                 " rows, the face " + std::to_string(n) + " vertices; fit the face again");
   if (scratch.size() != 3 * v) throw Error("key positions: the scratch array must hold 3 x the template's vertices");
-  scratch.setZero();
-  model.add_target_displacement(expression, q, scratch);
   frame_rows(frame, Eigen::Map<RowMatrixX3f>(scratch.data(), v, 3));
   const Eigen::Map<const RowMatrixX3f> d(scratch.data(), v, 3);
   const bool packed_arrays = packed_rows(bound_vertices) && packed_rows(bound_weights) && packed_rows(basis) &&
@@ -90,6 +85,59 @@ void expression_key_positions(const Model& model, const std::string& expression,
   }
   if (!in_range)
     throw Error("key positions: the face's binding names a vertex outside the model's template; fit the face again");
+}
+
+}  // namespace
+
+void expression_key_positions(const Model& model, const std::string& expression, double q,
+                              const Eigen::Ref<const Eigen::Matrix3f>& frame,
+                              const Eigen::Ref<const RowMatrixXi>& bound_vertices,
+                              const Eigen::Ref<const RowMatrixX3f>& bound_weights,
+                              const Eigen::Ref<const Eigen::VectorXf>& falloff,
+                              const Eigen::Ref<const RowMatrixX3f>& basis, Eigen::Ref<Eigen::VectorXf> scratch,
+                              Eigen::Ref<RowMatrixX3f> out) {
+  if (scratch.size() != 3 * model.vertex_count)
+    throw Error("key positions: the scratch array must hold 3 x the template's vertices");
+  scratch.setZero();
+  model.add_target_displacement(expression, q, scratch);
+  carry_framed(model, frame, bound_vertices, bound_weights, falloff, basis, scratch, out);
+}
+
+RowMatrixXf carried_model_rows(const Model& model, const Eigen::Ref<const Eigen::Matrix3f>& frame,
+                               Eigen::Index face_vertices, const Eigen::Ref<const RowMatrixXi>& bound_vertices,
+                               const Eigen::Ref<const RowMatrixX3f>& bound_weights,
+                               const Eigen::Ref<const Eigen::VectorXf>& falloff) {
+  const Eigen::Index k = model.pca.basis.rows(), v = model.vertex_count;
+  RowMatrixXf rows(k + 1, 3 * face_vertices);
+  Eigen::VectorXf scratch(3 * v);
+  const RowMatrixX3f zero = RowMatrixX3f::Zero(face_vertices, 3);
+  for (Eigen::Index r = 0; r <= k; ++r) {
+    // Row 0 the mean: its coefficient is always 1. The pass carries `scratch` as the slider carries D.
+    scratch = r == 0 ? Eigen::VectorXf(model.pca.mean) : Eigen::VectorXf(model.pca.basis.row(r - 1).transpose());
+    Eigen::Map<RowMatrixX3f> out(rows.row(r).data(), face_vertices, 3);
+    carry_framed(model, frame, bound_vertices, bound_weights, falloff, zero, scratch, out);
+  }
+  return rows;
+}
+
+void face_space_key_positions(const Model& model, const std::string& expression, double q,
+                              const Eigen::Ref<const RowMatrixXf>& rows, const Eigen::Ref<const RowMatrixX3f>& basis,
+                              Eigen::Ref<RowMatrixX3f> out) {
+  const Eigen::Index n = basis.rows();
+  if (rows.rows() != model.pca.basis.rows() + 1 || rows.cols() != 3 * n)
+    throw Error("key positions: the carried rows are " + std::to_string(rows.rows()) + " x " +
+                std::to_string(rows.cols()) + ", the model and face need " +
+                std::to_string(model.pca.basis.rows() + 1) + " x " + std::to_string(3 * n) + "; carry them again");
+  if (out.rows() != n)
+    throw Error("key positions: the output has " + std::to_string(out.rows()) + " vertices, the face " +
+                std::to_string(n));
+  if (out.outerStride() != 3 || rows.outerStride() != rows.cols())
+    throw Error("key positions: the output and the carried rows must be packed arrays");
+  const int e = model.expression_id(expression);
+  if (out.data() != basis.data()) out = basis;
+  if (e < 0) return;
+  const Eigen::VectorXf c = model.target_coefficients(e, q);
+  add_mean_and_combination(rows.row(0).data(), rows.data() + rows.cols(), c.data(), c.size(), out.data(), 3 * n);
 }
 
 }  // namespace hyojo

@@ -9,8 +9,6 @@
 #include "hyojo/model/expressions.hpp"
 
 namespace hyojo {
-namespace {
-
 // out += mean + sum_k c_k basis_k in one pass over `out`, blocked so a block stays in L1 across
 // the K rows (K is 3-30). A BLAS gemv plus a mean pass would read and write the output several
 // times and pay gemv's threading overhead. Compiled for AVX2+FMA too, picked at run time.
@@ -28,8 +26,6 @@ __attribute__((target_clones("arch=haswell", "default"))) void add_mean_and_comb
     }
   }
 }
-
-}  // namespace
 
 int Model::expression_id(const std::string& name) const {
   if (name == "neutral") return -1;
@@ -57,10 +53,14 @@ void Model::add_target_displacement(const std::string& expression, double q, Eig
                 std::to_string(vertex_count));
   const int e = expression_id(expression);
   if (e < 0) return;
-  const TransferVector& tv = transfer[e];
-  const Eigen::VectorXf coefficients = (tv.centroid + tv.offset(q)).cast<float>();
+  const Eigen::VectorXf coefficients = target_coefficients(e, q);
   add_mean_and_combination(pca.mean.data(), pca.basis.data(), coefficients.data(), coefficients.size(),
                            out.data(), out.size());
+}
+
+Eigen::VectorXf Model::target_coefficients(int expression, double q) const {
+  const TransferVector& tv = transfer[expression];
+  return (tv.centroid + tv.offset(q)).cast<float>();
 }
 
 Eigen::VectorXf Model::target_displacement(const std::string& expression, double q) const {
