@@ -209,6 +209,7 @@ def test_both_key_paths_give_the_same_keys(scene, mesh_db, model_path, monkeypat
         keys = {}
         for modes in (10 ** 6, 0):
             monkeypatch.setattr(face_api, "FACE_SPACE_MODES", modes)
-            keys[modes] = [face_api._key_positions(model, fit, e, q, basis) for e, q in (("a", 1.7), ("smile_open", -0.5))]
+            keys[modes] = [face_api._key_positions(model, fit, e, q, basis)
+                           for e, q in (("a", 1.7), ("smile_open", -0.5))]
         for rows, carried in zip(keys[10 ** 6], keys[0]):
             np.testing.assert_allclose(rows, carried, atol=2e-5)
