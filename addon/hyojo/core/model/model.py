@@ -35,6 +35,11 @@ class Model:
         return self._m.vertex_count
 
     @property
+    def components(self):
+        """K, the number of PCA modes."""
+        return self._m.components
+
+    @property
     def expressions(self):
         return list(self._m.expressions)
 
@@ -106,14 +111,29 @@ class Model:
         the curved transfer path, so it is not p * D."""
         return native_call(self._m.displacement_at, self._expression(expression), float(strength), float(progress))
 
-    def key_positions(self, expression, strength, basis, frame, out, binding=None):
+    def key_positions(self, expression, strength, basis, frame, out, binding=None, scratch=None):
         """out[:] = basis + D(expr, q) carried onto a face, in one native pass, and returns out:
         `frame` (3, 3) turns the model's frame into the face's; `binding` (bound vertices (N, 3) int32,
         weights (N, 3), falloff (N,)) carries it across a face of another topology, None for the
-        template's own. `basis` and `out` are (N, 3) float32; out may be basis."""
-        args = () if binding is None else tuple(binding)
+        template's own. `basis` and `out` are (N, 3) float32; out may be basis. `scratch`, a float32
+        array of 3 x the template's vertices, is the pass's working space when given (a slider keeps
+        one between moves), else the pass allocates its own."""
+        bound = (None, None, None) if binding is None else tuple(binding)
         native_call(native.load().expression_key_positions, self._m, self._expression(expression), float(strength),
-                    basis, frame, out, *args)
+                    basis, frame, out, *bound, scratch)
+        return out
+
+    def carried_rows(self, frame, face_vertices, binding=None):
+        """(K+1, 3N) float32: the mean displacement and the K basis rows framed and carried onto a
+        face (frame and binding as for key_positions), for key_positions_from_rows."""
+        bound = (None, None, None) if binding is None else tuple(binding)
+        return native_call(native.load().carried_model_rows, self._m, frame, int(face_vertices), *bound)
+
+    def key_positions_from_rows(self, expression, strength, rows, basis, out):
+        """As key_positions, from carried_rows' rows: one streaming pass over K+2 arrays of the face's
+        size, cheaper than carrying the displacement on every call when K is small."""
+        native_call(native.load().face_space_key_positions, self._m, self._expression(expression), float(strength),
+                    rows, basis, out)
         return out
 
     def generate(self, face, expression, strength=1.0):
