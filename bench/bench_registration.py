@@ -2,8 +2,11 @@
 simulated range scan), and how the time grows; and one scan tracked from the subject's registered
 neutral; and the ~100k scan again with Eigen's AMD ordering of the NICP's normal equations instead
 of the default nested dissection; and a 2-subject database (16 scans) registered one subject at a
-time and one per core. Appends a section to docs/benchmarks.md with --write-docs."""
+time and one per core; and the ICP's factorisation and solve on the template's normal equations,
+supernodal against Eigen's SimplicialLDLT (build/cpp_tests/bench_sparse_cholesky). Appends a
+section to docs/benchmarks.md with --write-docs."""
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -11,16 +14,29 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_common import make_face_db, subdivide, write_docs_section  # noqa: E402
+from bench_common import REPO, make_face_db, subdivide, write_docs_section  # noqa: E402
 from hyojo import native  # noqa: E402
 from hyojo.core.meshio import read_mesh  # noqa: E402
 from hyojo.core.scan.parallel import available_cores  # noqa: E402
 from hyojo.core.scan.registration import read_landmarks, register_database, register_files, tracking_options  # noqa: E402
 
 
+def sparse_cholesky_rows(template_path):
+    """The C++ timing of the ICP's factorisation and solve (its table rows), on one core: the
+    registration runs it on one core per subject."""
+    program = os.path.join(REPO, "build", "cpp_tests", "bench_sparse_cholesky")
+    if not os.path.exists(program):
+        return ["| the ICP's factorisation against Eigen's SimplicialLDLT | not measured: %s is not built | - | - |"
+                % os.path.relpath(program, REPO)]
+    environment = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    run = subprocess.run([program, template_path, "7"], check=True, capture_output=True, text=True, env=environment)
+    return run.stdout.strip().splitlines()
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         make_face_db(tmp, 2, "--kind", "scan")
+        cholesky_lines = sparse_cholesky_rows(os.path.join(tmp, "template.obj"))
         database_seconds = {}
         parallel_jobs = min(available_cores(), 2)  # one per subject at most
         for jobs in sorted({1, parallel_jobs}):
@@ -67,9 +83,11 @@ def main():
                      "%.2f s per scan | - | %.2fx faster than one subject at a time on all cores (%.2f s per scan) |"
                      % (parallel_jobs, available_cores() // parallel_jobs, parallel / 16, database_seconds[1] / parallel,
                         database_seconds[1] / 16))
-    print("\n".join(lines))
+    print("\n".join(lines + cholesky_lines))
     if "--write-docs" in sys.argv:
         write_docs_section("registration bench", ["| Hyojo | ~100k | ~400k | growth |", "|---|---:|---:|---:|"] + lines)
+        write_docs_section("sparse cholesky bench", ["| Hyojo, one core | time | reference | time | ratio |",
+                                                     "|---|---:|---|---:|---|"] + cholesky_lines)
 
 
 main()

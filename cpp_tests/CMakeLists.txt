@@ -17,3 +17,8 @@ target_link_libraries(hyojo_cpp_tests PRIVATE hyojo_core GTest::gtest GTest::gte
 target_compile_definitions(hyojo_cpp_tests PRIVATE HYOJO_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
 include(GoogleTest)
 gtest_discover_tests(hyojo_cpp_tests DISCOVERY_TIMEOUT 60)
+
+# `make bench`'s sparse Cholesky timing, on the tests' stand-in of the ICP's normal equations.
+add_executable(bench_sparse_cholesky ${PROJECT_SOURCE_DIR}/bench/bench_sparse_cholesky.cpp)
+target_include_directories(bench_sparse_cholesky PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_sparse_cholesky PRIVATE hyojo_core)

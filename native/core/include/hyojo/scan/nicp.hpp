@@ -24,11 +24,12 @@ struct NicpOptions {
   // Pull each vertex only along the scan normal at its closest point (point-to-plane through
   // projected targets, so the x, y, z columns still share one matrix); false: point-to-point.
   bool point_to_plane = true;
-  // Each stage factorises its normal equations once (SimplicialLDLT) and keeps its first matched
+  // Each stage factorises its normal equations once and keeps its first matched
   // set; direct_solver refactorises at every iteration with the current matches (slower).
   bool direct_solver = false;
-  // Order those equations by nested dissection of the template's vertex graph (METIS; about half
-  // the factorisation time); false: Eigen's AMD on the scalar unknowns (for comparison).
+  // Order those equations by nested dissection of the template's vertex graph (METIS) and factorise
+  // them supernodally (dense blocks); false: Eigen's simplicial LDLT in AMD order on the scalar
+  // unknowns (for comparison).
   bool nested_dissection = true;
 };
 

@@ -13,6 +13,7 @@
 #include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/scan/ldlt_rows.hpp"
 #include "hyojo/scan/nested_dissection.hpp"
+#include "hyojo/scan/supernodal_cholesky.hpp"
 #include "hyojo/scan/surface_warp.hpp"
 #include "hyojo/units.hpp"
 
@@ -38,31 +39,42 @@ void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const std::vector<Nicp
 }
 
 // The normal equations keep one sparsity pattern for the whole run (a full 4x4 block per vertex,
-// diagonal 4x4 blocks per edge), so the ordering is computed once and each stage refactorises.
+// diagonal 4x4 blocks per edge), so the ordering and symbolic analysis are done once and each stage
+// refactorises: by default a supernodal Cholesky in METIS's nested-dissection order of the vertex
+// blocks, or Eigen's simplicial LDLT in AMD order (nested_dissection off).
 class Solver {
  public:
   explicit Solver(bool nested_dissection) {
     if (!nested_dissection) solver_.emplace<AmdLDLT>();
   }
   void factorize(const std::vector<Eigen::Triplet<double>>& trips, Eigen::Index size) {
-    SpMat A(size, size);
-    A.setFromTriplets(trips.begin(), trips.end());
-    std::visit([&](auto& s) {
-      if (!analysed_) s.analyzePattern(A);
-      s.factorize(A);
-      if (s.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
-    }, solver_);
+    A_.resize(size, size);
+    A_.setFromTriplets(trips.begin(), trips.end());
+    if (auto* s = std::get_if<SupernodalCholesky>(&solver_)) {
+      if (!analysed_) s->analyse(A_, block_nested_dissection(A_, 4));
+      try {
+        s->factorize(A_);
+      } catch (const Error& e) {
+        throw Error(std::string("registration: the NICP system could not be factorised (") + e.what() + ")");
+      }
+    } else {
+      auto& ldlt = std::get<AmdLDLT>(solver_);
+      if (!analysed_) ldlt.analyzePattern(A_);
+      ldlt.factorize(A_);
+      if (ldlt.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
+    }
     analysed_ = true;
   }
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) {
-    return std::visit([&](auto& s) -> Eigen::MatrixXd { return solve_rows(s, B); }, solver_);
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const {
+    if (const auto* s = std::get_if<SupernodalCholesky>(&solver_)) return s->solve(B);
+    return solve_rows(std::get<AmdLDLT>(solver_), B);
   }
 
  private:
   using SpMat = Eigen::SparseMatrix<double>;
-  using NestedDissectionLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, BlockNestedDissection<4>>;
   using AmdLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>>;
-  std::variant<NestedDissectionLDLT, AmdLDLT> solver_;
+  std::variant<SupernodalCholesky, AmdLDLT> solver_;
+  SpMat A_;
   bool analysed_ = false;
 };
 

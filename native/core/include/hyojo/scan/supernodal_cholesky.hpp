@@ -1,0 +1,37 @@
+// A supernodal sparse Cholesky factorisation A = P^T L L^T P for symmetric positive definite
+// systems such as the non-rigid ICP's normal equations. Where a simplicial factorisation (Eigen's
+// SimplicialLDLT) does its arithmetic one scalar at a time through index arrays, this one does the
+// same arithmetic on dense blocks of columns that share their rows (dense Cholesky, triangular
+// solves and matrix products), several times faster on a face template's system.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+#include <memory>
+#include <vector>
+
+#include "hyojo/scan/supernodal_analysis.hpp"
+
+namespace hyojo::registration {
+
+class SupernodalCholesky {
+ public:
+  // Analyses A's pattern (its lower triangle) in the given fill-reducing order (see
+  // analyse_supernodal); the analysis can be shared with other factorisations of the same pattern.
+  void analyse(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order);
+  void use_analysis(std::shared_ptr<const SupernodalAnalysis> analysis) { analysis_ = std::move(analysis); }
+  const std::shared_ptr<const SupernodalAnalysis>& analysis() const { return analysis_; }
+
+  // Factorises A's values (its lower triangle; the pattern analysed). Throws hyojo::Error when the
+  // pattern is not the one analysed or A is not positive definite. The arithmetic runs in one
+  // order whatever the thread count, so the factor is the same to the bit.
+  void factorize(const Eigen::SparseMatrix<double>& A);
+  // x = A^-1 B for any number of columns (the ICP's three, x, y and z, in one pass over L).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+
+ private:
+  std::shared_ptr<const SupernodalAnalysis> analysis_;
+  std::vector<double> values_;  // the supernodes' dense blocks (see SupernodalAnalysis)
+  bool factorised_ = false;
+};
+
+}  // namespace hyojo::registration
