@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "hyojo/scan/nicp.hpp"
 
@@ -68,19 +69,50 @@ TEST(NonrigidIcp, NestedDissectionGivesTheSameFitAsAmd) {
   EXPECT_LT((nd.vertices - amd.vertices).cwiseAbs().maxCoeff(), 1e-6);
 }
 
-TEST(NonrigidIcp, OnABuiltSurfaceGivesTheSameBitsAsOnTheMesh) {
-  const Mesh tmpl = sphere(24, 48);
-  const Eigen::Vector3d radii(1.3, 0.8, 1.1);
-  const Mesh target = sphere(60, 120, radii);
-  const Eigen::Vector3d src = tmpl.vertices.row(0).transpose().cast<double>();
-  const std::vector<NicpAnchor> anchors{{0, src, src.cwiseProduct(radii)}};
+namespace {
+
+// A sphere template onto a finer ellipsoid with one anchor at the pole, closed surfaces' options.
+struct OnePoleCase {
+  Mesh tmpl, target;
+  std::vector<NicpAnchor> anchors;
   NicpOptions o;
-  o.max_normal_angle_deg = 80;
-  o.reject_boundary = false;
+  OnePoleCase(int rings, const Eigen::Vector3d& radii)
+      : tmpl(sphere(rings, 2 * rings)), target(sphere(rings * 5 / 2, rings * 5, radii)) {
+    const Eigen::Vector3d src = tmpl.vertices.row(0).transpose().cast<double>();
+    anchors = {{0, src, src.cwiseProduct(radii)}};
+    o.max_normal_angle_deg = 80;
+    o.reject_boundary = false;
+  }
+};
+
+}  // namespace
+
+TEST(NonrigidIcp, OnABuiltSurfaceGivesTheSameBitsAsOnTheMesh) {
+  const OnePoleCase c(24, Eigen::Vector3d(1.3, 0.8, 1.1));
+  const Mesh &tmpl = c.tmpl, &target = c.target;
+  const auto& anchors = c.anchors;
+  const NicpOptions& o = c.o;
   const RowMatrixXd S = target.vertices.cast<double>();
   const NicpResult on_mesh = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, S, target, anchors, o, 10.0);
   const TriangleSurface surface(S, target, "scan");  // what a registration builds once per scan
   const NicpResult on_surface = nonrigid_icp(tmpl.vertices.cast<double>(), tmpl, surface, anchors, o, 10.0);
   EXPECT_EQ(on_mesh.iterations, on_surface.iterations);
   EXPECT_TRUE((on_mesh.vertices.array() == on_surface.vertices.array()).all());
+}
+
+// The ordering and symbolic analysis are kept per template and shared by every run: runs on two
+// threads at once, and a later run, give the same bits as the first.
+TEST(NonrigidIcp, RunsSharingATemplatesAnalysisGiveTheSameBits) {
+  const OnePoleCase c(20, Eigen::Vector3d(1.2, 0.9, 1.05));
+  const RowMatrixXd T = c.tmpl.vertices.cast<double>(), S = c.target.vertices.cast<double>();
+  auto run = [&] { return nonrigid_icp(T, c.tmpl, S, c.target, c.anchors, c.o, 10.0); };
+  const NicpResult first = run();
+  NicpResult a, b;
+  std::thread ta([&] { a = run(); }), tb([&] { b = run(); });
+  ta.join();
+  tb.join();
+  for (const NicpResult* r : {&a, &b}) {
+    EXPECT_EQ(r->iterations, first.iterations);
+    EXPECT_TRUE((r->vertices.array() == first.vertices.array()).all());
+  }
 }

@@ -18,7 +18,10 @@ class SupernodalCholesky {
   // Analyses A's pattern (its lower triangle) in the given fill-reducing order (see
   // analyse_supernodal); the analysis can be shared with other factorisations of the same pattern.
   void analyse(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order);
-  void use_analysis(std::shared_ptr<const SupernodalAnalysis> analysis) { analysis_ = std::move(analysis); }
+  void use_analysis(std::shared_ptr<const SupernodalAnalysis> analysis) {
+    analysis_ = std::move(analysis);
+    factorised_ = false;
+  }
   const std::shared_ptr<const SupernodalAnalysis>& analysis() const { return analysis_; }
 
   // Factorises A's values (its lower triangle; the pattern analysed). Throws hyojo::Error when the

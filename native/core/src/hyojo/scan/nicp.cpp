@@ -6,6 +6,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <variant>
 
@@ -38,6 +40,26 @@ void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const std::vector<Nicp
   if (o.stiffness.empty()) throw Error("registration options: 'stiffness' is empty");
 }
 
+// The ordering and symbolic analysis depend only on the pattern, i.e. on the template, so the
+// last few are kept for the process: every scan of a database, on whichever thread, and every
+// stage share one. An analysis is read-only once made and METIS gives one order for one pattern,
+// so sharing changes no result.
+std::shared_ptr<const SupernodalAnalysis> shared_analysis(const Eigen::SparseMatrix<double>& A) {
+  constexpr size_t kKept = 2;  // a template and an artist's mesh's fit, say
+  static std::mutex lock;
+  static std::vector<std::shared_ptr<const SupernodalAnalysis>> kept;  // the most recent last
+  {
+    const std::lock_guard<std::mutex> guard(lock);
+    for (const auto& a : kept)
+      if (a->has_pattern_of(A)) return a;
+  }
+  auto made = std::make_shared<const SupernodalAnalysis>(analyse_supernodal(A, block_nested_dissection(A, 4)));
+  const std::lock_guard<std::mutex> guard(lock);
+  kept.push_back(made);
+  if (kept.size() > kKept) kept.erase(kept.begin());
+  return made;
+}
+
 // The normal equations keep one sparsity pattern for the whole run (a full 4x4 block per vertex,
 // diagonal 4x4 blocks per edge), so the ordering and symbolic analysis are done once and each stage
 // refactorises: by default a supernodal Cholesky in METIS's nested-dissection order of the vertex
@@ -51,7 +73,7 @@ class Solver {
     A_.resize(size, size);
     A_.setFromTriplets(trips.begin(), trips.end());
     if (auto* s = std::get_if<SupernodalCholesky>(&solver_)) {
-      if (!analysed_) s->analyse(A_, block_nested_dissection(A_, 4));
+      if (!analysed_) s->use_analysis(shared_analysis(A_));
       try {
         s->factorize(A_);
       } catch (const Error& e) {
