@@ -56,15 +56,15 @@ int main(int argc, char** argv) {
   const double difference = (x_ours - x_eigen).norm() / x_eigen.norm();
   const auto& a = *ours.analysis();
   std::printf("| factorising the ICP's normal equations of the %lld-vertex template (%lld unknowns, METIS order) | "
-              "%.3f s | Eigen's SimplicialLDLT (%lld entries in L) | %.3f s | %.2fx faster (%d supernodes, %.1f "
+              "%.3f s | Eigen's SimplicialLDLT (%lld entries in L) | %.3f s | %.2fx as fast (%d supernodes, %.1f "
               "million stored values) |\n",
               static_cast<long long>(mesh.vertex_count()), static_cast<long long>(A.rows()), our_factor,
               static_cast<long long>(eigens.matrixL().nestedExpression().nonZeros()), eigen_factor,
               eigen_factor / our_factor, a.supernodes(), a.factor_values() / 1e6);
-  std::printf("| solving it for x, y and z | %.4f s | the same, one pass each way | %.4f s | %.2fx faster "
+  std::printf("| solving it for x, y and z | %.4f s | the same, one pass each way | %.4f s | %.2fx as fast "
               "(solutions %.1e apart, relative) |\n",
               our_solve, eigen_solve, eigen_solve / our_solve, difference);
-  std::printf("| its ordering and symbolic analysis (once per ICP run) | %.3f s | Eigen's analysis | %.3f s | %.2fx |\n",
+  std::printf("| its ordering and symbolic analysis (once per template) | %.3f s | Eigen's analysis | %.3f s | %.2fx the time |\n",
               our_analysis, eigen_analysis, our_analysis / eigen_analysis);
   return 0;
 }
