@@ -6,6 +6,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <variant>
 
@@ -13,6 +15,7 @@
 #include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/scan/ldlt_rows.hpp"
 #include "hyojo/scan/nested_dissection.hpp"
+#include "hyojo/scan/supernodal_cholesky.hpp"
 #include "hyojo/scan/surface_warp.hpp"
 #include "hyojo/units.hpp"
 
@@ -37,32 +40,63 @@ void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const std::vector<Nicp
   if (o.stiffness.empty()) throw Error("registration options: 'stiffness' is empty");
 }
 
+// The ordering and symbolic analysis depend only on the pattern, i.e. on the template, so the
+// last few are kept for the process: every scan of a database, on whichever thread, and every
+// stage share one. An analysis is read-only once made and METIS gives one order for one pattern,
+// so sharing changes no result.
+std::shared_ptr<const SupernodalAnalysis> shared_analysis(const Eigen::SparseMatrix<double>& A) {
+  constexpr size_t kKept = 2;  // a template and an artist's mesh's fit, say
+  static std::mutex lock;
+  static std::vector<std::shared_ptr<const SupernodalAnalysis>> kept;  // the most recent last
+  {
+    const std::lock_guard<std::mutex> guard(lock);
+    for (const auto& a : kept)
+      if (a->has_pattern_of(A)) return a;
+  }
+  auto made = std::make_shared<const SupernodalAnalysis>(analyse_supernodal(A, block_nested_dissection(A, 4)));
+  const std::lock_guard<std::mutex> guard(lock);
+  kept.push_back(made);
+  if (kept.size() > kKept) kept.erase(kept.begin());
+  return made;
+}
+
 // The normal equations keep one sparsity pattern for the whole run (a full 4x4 block per vertex,
-// diagonal 4x4 blocks per edge), so the ordering is computed once and each stage refactorises.
+// diagonal 4x4 blocks per edge), so the ordering and symbolic analysis are done once and each stage
+// refactorises: by default a supernodal Cholesky in METIS's nested-dissection order of the vertex
+// blocks, or Eigen's simplicial LDLT in AMD order (nested_dissection off).
 class Solver {
  public:
   explicit Solver(bool nested_dissection) {
     if (!nested_dissection) solver_.emplace<AmdLDLT>();
   }
   void factorize(const std::vector<Eigen::Triplet<double>>& trips, Eigen::Index size) {
-    SpMat A(size, size);
-    A.setFromTriplets(trips.begin(), trips.end());
-    std::visit([&](auto& s) {
-      if (!analysed_) s.analyzePattern(A);
-      s.factorize(A);
-      if (s.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
-    }, solver_);
+    A_.resize(size, size);
+    A_.setFromTriplets(trips.begin(), trips.end());
+    if (auto* s = std::get_if<SupernodalCholesky>(&solver_)) {
+      if (!analysed_) s->use_analysis(shared_analysis(A_));
+      try {
+        s->factorize(A_);
+      } catch (const Error& e) {
+        throw Error(std::string("registration: the NICP system could not be factorised (") + e.what() + ")");
+      }
+    } else {
+      auto& ldlt = std::get<AmdLDLT>(solver_);
+      if (!analysed_) ldlt.analyzePattern(A_);
+      ldlt.factorize(A_);
+      if (ldlt.info() != Eigen::Success) throw Error("registration: the NICP system could not be factorised");
+    }
     analysed_ = true;
   }
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) {
-    return std::visit([&](auto& s) -> Eigen::MatrixXd { return solve_rows(s, B); }, solver_);
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const {
+    if (const auto* s = std::get_if<SupernodalCholesky>(&solver_)) return s->solve(B);
+    return solve_rows(std::get<AmdLDLT>(solver_), B);
   }
 
  private:
   using SpMat = Eigen::SparseMatrix<double>;
-  using NestedDissectionLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, BlockNestedDissection<4>>;
   using AmdLDLT = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>>;
-  std::variant<NestedDissectionLDLT, AmdLDLT> solver_;
+  std::variant<SupernodalCholesky, AmdLDLT> solver_;
+  SpMat A_;
   bool analysed_ = false;
 };
 
