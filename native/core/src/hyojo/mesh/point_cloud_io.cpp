@@ -58,22 +58,23 @@ Mesh read_xyz(const std::string& path) {
     pos = eol + 1;
     while (begin < end && std::isspace(static_cast<unsigned char>(*begin))) ++begin;
     if (begin == end || *begin == '#') continue;
-    const std::string where = path + ": line " + std::to_string(line_no);
-    if (!parse_numbers(begin, end, row)) throw Error(where + ": not a row of numbers (x y z or x y z r g b)");
+    // The line's name for a message, built only when one is thrown (not once a line of a large scan).
+    const auto where = [&] { return path + ": line " + std::to_string(line_no); };
+    if (!parse_numbers(begin, end, row)) throw Error(where() + ": not a row of numbers (x y z or x y z r g b)");
     if (row.size() != 3 && row.size() != 6)
-      throw Error(where + ": " + std::to_string(row.size()) + " numbers; a point is x y z or x y z r g b");
+      throw Error(where() + ": " + std::to_string(row.size()) + " numbers; a point is x y z or x y z r g b");
     if (columns == 0) columns = row.size();
     if (row.size() != columns)
-      throw Error(where + ": " + std::to_string(row.size()) + " numbers but the rows before have " +
+      throw Error(where() + ": " + std::to_string(row.size()) + " numbers but the rows before have " +
                   std::to_string(columns));
     for (size_t k = 0; k < row.size(); ++k)
       if (!std::isfinite(row[k]))
-        throw Error(where + ": a " + (k < 3 ? "coordinate" : "colour") + " is NaN or infinite; fix or remove the row");
+        throw Error(where() + ": a " + (k < 3 ? "coordinate" : "colour") + " is NaN or infinite; fix or remove the row");
     for (size_t k = 3; k < row.size(); ++k) {
       if (row[k] < 0 || row[k] > 255) {
         std::ostringstream value;
         value << row[k];
-        throw Error(where + ": colour " + value.str() + " is out of range (use 0-255 or 0-1)");
+        throw Error(where() + ": colour " + value.str() + " is out of range (use 0-255 or 0-1)");
       }
       colour_max = std::max(colour_max, row[k]);
     }
