@@ -27,6 +27,10 @@ def blender_env(tmp_path):
 
 
 def package(tmp_path, *flags):
+    if os.environ.get("HYOJO_SANITIZED") and "--without-native" not in flags:
+        # The zip packs the portable Release module built for Blender's own Python (make addon); the
+        # sanitized tree builds only the ASan one, which Blender, not built with ASan, cannot load.
+        pytest.skip("packs the portable Release module, which the sanitized tree does not build")
     out = tmp_path / ("hyojo%s.zip" % "-".join(flags))
     subprocess.run([os.path.join(REPO, "bin", "package-addon"), str(out), *flags], check=True, capture_output=True)
     return str(out)
