@@ -15,6 +15,7 @@
 #include "hyojo/mesh/triangle_surface.hpp"
 #include "hyojo/scan/ldlt_rows.hpp"
 #include "hyojo/scan/nested_dissection.hpp"
+#include "hyojo/scan/single_threaded_blas.hpp"
 #include "hyojo/scan/supernodal_cholesky.hpp"
 #include "hyojo/scan/surface_warp.hpp"
 #include "hyojo/units.hpp"
@@ -283,6 +284,7 @@ NicpResult nonrigid_icp(const Eigen::Ref<const RowMatrixXd>& T, const Mesh& temp
                         const TriangleSurface& scan, const std::vector<NicpAnchor>& anchors, const NicpOptions& o,
                         double mm_per_unit, int data_vertex_count, const ProgressFn& progress) {
   check_inputs(T, anchors, o, mm_per_unit);
+  const SingleThreadedBlas one_blas_thread;
   NonrigidIcp icp(T, template_topology, scan, anchors, o, mm_per_unit, data_vertex_count);
   return icp.run(progress);
 }
