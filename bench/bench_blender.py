@@ -111,9 +111,10 @@ def main():
                                        lambda: [b.data.foreach_set("co", flat) for b in blocks], 30)
     add_keys = best_of(lambda: api.add_expression_shape_keys(template_face, model), 10)
 
-    # The eyes and teeth: the parts' keys follow the face's on every slider move.
-    face_parts.add_face_parts(template_face)
+    # The eyes and teeth: the parts' keys follow the face's on every slider move. The face's own
+    # update is timed before they are added (a difference of two best-ofs can come out negative).
     update_template = best_of(slider_moves(template_face, "strength_a"), 10)
+    face_parts.add_face_parts(template_face)
     refresh_parts = best_of(lambda: face_parts.refresh_part_keys(template_face, ["a"]), 10)
     parts_vertices = len(face_parts.parts_of(template_face).data.vertices)
 
@@ -144,8 +145,7 @@ def main():
         "| %.2fx |" % (1e3 * add_keys, len(blocks), 1e3 * raw_keys, add_keys / raw_keys),
         "| refreshing the eyes' and teeth's key after a slider move (%d part vertices), per key | %.2f ms "
         "| the face's slider update without it | %.2f ms | %.2fx |"
-        % (parts_vertices, 1e3 * refresh_parts, 1e3 * (update_template - refresh_parts), refresh_parts /
-           max(update_template - refresh_parts, 1e-9)),
+        % (parts_vertices, 1e3 * refresh_parts, 1e3 * update_template, refresh_parts / update_template),
         "| keying 1,000 morae (100 utterances, one Action and NLA strip each) | %.2f s | - | - | %.3f s per 100 morae |"
         % (keying, keying / 10),
         "",
