@@ -1,7 +1,6 @@
 // Left-looking supernodal Cholesky: numeric factorisation and solve (see the header).
-// Eigen's own threading of its products stays off here: registration runs one subject per thread
-// and its results must not depend on how many run at once.
-#define EIGEN_DONT_PARALLELIZE
+// Its dense products and triangular solves go to OpenBLAS (the project builds Eigen with
+// EIGEN_USE_BLAS), held at one thread while an ICP runs (single_threaded_blas.hpp).
 #include "hyojo/scan/supernodal_cholesky.hpp"
 
 #include <Eigen/Cholesky>
