@@ -273,6 +273,16 @@ ROWS = [
         "--out {tmp}/o.obj", "truncated PLY file (the header declares 1000000 vertices",
         files={"claim.ply": b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000\nproperty float x\n"
                b"property float y\nproperty float z\nend_header\n" + b"\0" * 24}),
+    Row("an ASCII PLY vertex row split over two lines", "hyojo generate --model {model} --face {split.ply} "
+        "--expression a --out {tmp}/o.obj",
+        "damaged PLY body (line 11, element 'vertex' row 2: the line ends before property 'z')",
+        files={"split.ply": PLY_HEAD + "0 0 0\n1 0\n0\n0 1 0\n3 0 1 2\n3 0 2 1\n"}),
+    Row("a binary PLY face claiming 2^31 corners", "hyojo generate --model {model} --face {corners.ply} "
+        "--expression a --out {tmp}/o.obj",
+        "list 'vertex_indices' claims 2147483647 values, more than the rest of the file holds",
+        files={"corners.ply": b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+               b"property float y\nproperty float z\nelement face 1\nproperty list int int vertex_indices\n"
+               b"end_header\n" + b"\0" * 36 + b"\xff\xff\xff\x7f" + b"\0" * 12}),
     Row("an unknown expression", "hyojo generate --model {model} --face {face} --expression grin --out {tmp}/o.obj",
         "unknown expression 'grin'"),
     # -- databases (exit 1) --

@@ -170,10 +170,64 @@ TEST(MeshIo, FaceListsShorterThanDeclaredAreRefused) {
                            "property float y\nproperty float z\nelement face 3\n"
                            "property list uchar int vertex_indices\nend_header\n";
   const std::string message = mesh_error("short_faces.ply", head + body);
-  EXPECT_NE(message.find("short_faces.ply"), std::string::npos) << message;
-  EXPECT_TRUE(message.find("3 faces in the file but") != std::string::npos ||
-              message.find("cannot be parsed as ply") != std::string::npos)
+  EXPECT_NE(message.find("short_faces.ply: damaged PLY body (element 'face' row 2: list 'vertex_indices' claims "
+                         "200 values, more than the rest of the file holds)"),
+            std::string::npos)
       << message;
+}
+
+TEST(MeshIo, BinaryListCountsAreCheckedAgainstTheFile) {
+  // An int count of 2^31 - 1 would have OpenMesh resize a vector to 8 GiB; a negative one wraps.
+  std::string body;
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  body.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 1\n"
+                           "property list int int vertex_indices\nend_header\n";
+  for (const int count : {2147483647, -3}) {
+    std::string face(reinterpret_cast<const char*>(&count), sizeof count);
+    const int corners[3] = {0, 1, 2};
+    face.append(reinterpret_cast<const char*>(corners), sizeof corners);
+    const std::string message = mesh_error("huge_list.ply", head + body + face);
+    const std::string expected = count < 0 ? "list 'vertex_indices' has a negative count, -3"
+                                           : "claims 2147483647 values, more than the rest of the file holds";
+    EXPECT_NE(message.find("huge_list.ply: damaged PLY body (element 'face' row 1: "), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+  // Big-endian counts are read as such: 3 written big-endian is fine, read little-endian it is 50331648.
+  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+  big.append(36, '\0');
+  big += std::string("\0\0\0\x03", 4);
+  for (int corner : {0, 1, 2}) big += std::string("\0\0\0", 3) + static_cast<char>(corner);
+  EXPECT_EQ(mesh_error("big_endian.ply", big), "");
+}
+
+TEST(MeshIo, AsciiPlyRowsAreCheckedLineByLineBeforeOpenMeshSeesThem) {
+  // Found by `make fuzz` (fuzz/seeds/mesh_reader/regression_ply_vertex_row_split_over_two_lines):
+  // a vertex row split over two lines shifted every later value, a coordinate became a face's list
+  // count, and OpenMesh allocated for 20 s up to 2 GiB, then threw bad_alloc without the file name.
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nproperty uchar red\nelement face 1\n"
+                           "property list uchar int vertex_indices\nend_header\n";
+  ASSERT_EQ(mesh_error("rows.ply", head + "0 0 0 255\n1 0 0 0\n0 1 0 9\n3 0 1 2\n"), "");
+  // Blank lines, a '+' sign and CRLF line ends are read as OpenMesh reads them.
+  ASSERT_EQ(mesh_error("rows.ply", head + "0 0 0 255\r\n\n1 0 +0 0\r\n0 1 0 9\n\n3 0 1 2"), "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0 0 0 255\n1 0\n0 0\n0 1 0 9\n3 0 1 2\n", "(line 12, element 'vertex' row 2: the line ends before property 'z')"},
+      {"0 0 0 255 7\n1 0 0 0\n0 1 0 9\n3 0 1 2\n", "(line 11, element 'vertex' row 1: 5 values where the header declares 4"},
+      {"0 0 0 255\n1 0 0 0\n0 1 0 9\n-22.0 0 1 2\n", "list 'vertex_indices' has count '-22.0', not a whole number from 0 up"},
+      {"0 0 0 255\n1 0 0 0\n0 1 0 9\n-3 0 1 2\n", "has count '-3', not a whole number from 0 up"},
+      {"0 0 0 255\n1 0 0 0\n0 1 0 9\n200 0 1 2\n", "(line 14, element 'face' row 1: list 'vertex_indices' claims 200 values but the line holds 3)"},
+      {"0 0 0 255\n1 0 0 0\n0 1 0 9\n3 0 1.5 2\n", "'1.5' is not an integer (property 'vertex_indices')"},
+      {"0 0 0 255\n1 x 0 0\n0 1 0 9\n3 0 1 2\n", "'x' is not a number (property 'y')"},
+      {"0 0 0 255\n1 0 0 0\n0 1 0 9\n", "truncated PLY file (the header declares 3 vertices and 1 faces, 4 lines, but 3 follow it)"},
+  };
+  for (const auto& [rows, expected] : cases) {
+    const std::string message = mesh_error("rows.ply", head + rows);
+    EXPECT_NE(message.find("rows.ply: "), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << rows << "\n-> " << message;
+  }
 }
 
 TEST(MeshIo, FilesCutShortAreRefusedByTheirCounts) {

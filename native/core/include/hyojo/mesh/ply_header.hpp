@@ -3,8 +3,24 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace hyojo {
+
+struct PlyProperty {
+  std::string name;
+  int bytes = 0;               // a binary value's size (a list's values)
+  bool integral = false;       // an integer type (a list's values)
+  bool list = false;
+  int count_bytes = 0;         // a list's count: its size in binary (always an integer type)
+  bool count_signed = false;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;  // in the order of the file's rows
+};
 
 struct PlyHeader {
   std::string format;     // "ascii", "binary_little_endian" or "binary_big_endian"
@@ -12,6 +28,8 @@ struct PlyHeader {
   long long faces = 0;
   long long rows = 0;     // all elements' rows: an ASCII body has one line each
   size_t header_bytes = 0;
+  long long header_lines = 0;
+  std::vector<PlyElement> elements;  // in file order
 };
 
 // Checks the header of a PLY file's bytes (`file_size` is the whole file's): the magic line, one

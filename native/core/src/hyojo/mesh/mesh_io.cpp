@@ -18,6 +18,7 @@
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/mesh.hpp"
 #include "hyojo/mesh/obj_reader.hpp"
+#include "hyojo/mesh/ply_body.hpp"
 #include "hyojo/mesh/ply_header.hpp"
 #include "hyojo/mesh/point_cloud_io.hpp"
 
@@ -120,43 +121,17 @@ void silence_openmesh() {
   (void)done;
 }
 
-// Lines holding anything but white space from `offset` on.
-long long count_text_lines(std::ifstream& in, uint64_t offset) {
-  in.clear();
-  in.seekg(static_cast<std::streamoff>(offset));
-  long long lines = 0;
-  bool blank = true;
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    for (std::streamsize i = 0, n = in.gcount(); i < n; ++i) {
-      const unsigned char c = static_cast<unsigned char>(buffer[i]);
-      if (c == '\n') {
-        lines += blank ? 0 : 1;
-        blank = true;
-      } else if (!std::isspace(c)) {
-        blank = false;
-      }
-    }
-  }
-  return lines + (blank ? 0 : 1);
-}
-
-// The header checked before OpenMesh parses the file (ply_header.hpp). An ASCII body must hold a
-// line per declared row: OpenMesh's reader repeats the last values it read past the end of a
-// cut file, so its counts alone would match.
+// The header and the body checked before OpenMesh parses the file (ply_header.hpp, ply_body.hpp):
+// OpenMesh trusts the counts it reads and repeats the last values past the end of a cut file.
 PlyHeader check_ply_file(const std::string& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string head(std::min<uint64_t>(size, 1 << 16), '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
   const PlyHeader header = check_ply_header(head, size, path);
-  if (header.format == "ascii") {
-    const long long lines = count_text_lines(in, header.header_bytes);
-    if (lines < header.rows)
-      throw Error(path + ": truncated PLY file (the header declares " + std::to_string(header.vertices) +
-                  " vertices and " + std::to_string(header.faces) + " faces, " + std::to_string(header.rows) +
-                  " lines, but " + std::to_string(lines) + " follow it)");
-  }
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(header.header_bytes));
+  check_ply_body(in, header, path);
   return header;
 }
 
@@ -195,8 +170,14 @@ Mesh read_mesh(const std::string& path) {
     // threads (a database registered in parallel) must not parse at once.
     static std::mutex openmesh_readers;
     const std::lock_guard<std::mutex> lock(openmesh_readers);
-    if (!OM::IO::IOManager().read(path, importer, options))
-      throw Error(path + ": cannot be parsed as " + ext.substr(1) + " (damaged or not a mesh file)");
+    bool parsed = false;
+    try {
+      parsed = OM::IO::IOManager().read(path, importer, options);
+    } catch (const std::bad_alloc&) {
+      // The body check bounds every count OpenMesh allocates for; this is a last guard.
+      throw Error(path + ": too large to read into memory (damaged counts?)");
+    }
+    if (!parsed) throw Error(path + ": cannot be parsed as " + ext.substr(1) + " (damaged or not a mesh file)");
   }
   const int n = static_cast<int>(importer.n_vertices());
   if (n == 0) throw Error(path + ": holds no vertices");

@@ -24,11 +24,8 @@ bool is_integral(const std::string& type) {
   return type != "float" && type != "float32" && type != "double" && type != "float64";
 }
 
-struct Element {
-  std::string name;
-  long long count = 0;
+struct Element : PlyElement {
   long long fixed_bytes = 0;  // binary: scalars plus list counts, the least a row can take
-  int properties = 0;
   std::set<std::string> names;
 };
 
@@ -81,19 +78,27 @@ PlyHeader check_ply_header(const std::string& head, uint64_t file_size, const st
       if (elements.empty()) fail("'property' before any 'element'");
       Element& e = elements.back();
       const auto& sizes = scalar_sizes();
-      std::string name;
+      PlyProperty property;
       if (!rest.empty() && rest[0] == "list") {
         if (rest.size() != 4 || !sizes.count(rest[1]) || !sizes.count(rest[2]) || !is_integral(rest[1]))
           fail("'" + line + "' must be 'property list COUNT_TYPE VALUE_TYPE NAME' with an integer count type");
-        e.fixed_bytes += sizes.at(rest[1]);
-        name = rest[3];
+        property.list = true;
+        property.count_bytes = sizes.at(rest[1]);
+        property.count_signed = rest[1][0] != 'u';
+        property.bytes = sizes.at(rest[2]);
+        property.integral = is_integral(rest[2]);
+        property.name = rest[3];
+        e.fixed_bytes += property.count_bytes;
       } else {
         if (rest.size() != 2 || !sizes.count(rest[0])) fail("'" + line + "' must be 'property TYPE NAME' with a known type");
-        e.fixed_bytes += sizes.at(rest[0]);
-        name = rest[1];
+        property.bytes = sizes.at(rest[0]);
+        property.integral = is_integral(rest[0]);
+        property.name = rest[1];
+        e.fixed_bytes += property.bytes;
       }
-      if (!e.names.insert(name).second) fail("property '" + name + "' appears twice in element '" + e.name + "'");
-      ++e.properties;
+      if (!e.names.insert(property.name).second)
+        fail("property '" + property.name + "' appears twice in element '" + e.name + "'");
+      e.properties.push_back(property);
     } else if (keyword == "end_header") {
       ended = true;
     } else {
@@ -101,13 +106,14 @@ PlyHeader check_ply_header(const std::string& head, uint64_t file_size, const st
     }
   }
   header.header_bytes = pos;
+  header.header_lines = line_no;
   if (header.format.empty()) fail("no 'format' line");
   long long least_body = 0;
   bool has_vertex = false;
   for (const Element& e : elements) {
-    if (e.properties == 0 && e.count > 0) fail("element '" + e.name + "' has no properties");
+    if (e.properties.empty() && e.count > 0) fail("element '" + e.name + "' has no properties");
     // An ASCII row takes at least one character and one separator per property.
-    const long long row = header.format == "ascii" ? 2LL * e.properties : e.fixed_bytes;
+    const long long row = header.format == "ascii" ? 2LL * static_cast<long long>(e.properties.size()) : e.fixed_bytes;
     least_body += e.count * row;
     header.rows += e.count;
     if (e.name == "vertex") {
@@ -120,6 +126,7 @@ PlyHeader check_ply_header(const std::string& head, uint64_t file_size, const st
     }
   }
   if (!has_vertex) fail("no 'element vertex'");
+  header.elements.assign(elements.begin(), elements.end());
   const uint64_t body = file_size - std::min<uint64_t>(file_size, header.header_bytes);
   // The last ASCII row may lack its newline.
   if (static_cast<uint64_t>(least_body) > body + (header.format == "ascii" ? 1 : 0))
