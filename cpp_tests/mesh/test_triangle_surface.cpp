@@ -1,5 +1,8 @@
-// The triangle surface: closest points, border hits, facing triangles, vertex normals.
+// The triangle surface: closest points, border hits, facing triangles, vertex normals, near-vertex hints.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
 
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/triangle_surface.hpp"
@@ -111,4 +114,37 @@ TEST(TriangleSurface, APointCloudIsItsPointsTangentPlanes) {
   const TriangleSurface bare(P, pair, "pair");
   EXPECT_FALSE(bare.is_point_cloud());
   EXPECT_FALSE(bare.closest({0.2, 0.0, 1.0}).has_plane());
+}
+
+TEST(TriangleSurface, ANearVertexOnlySpeedsTheSearch) {
+  // A bumpy sheet queried around it, each query with hints near and far (the last answer, a
+  // neighbour, the far corner, one out of range): every hit is the one found without a hint,
+  // bit for bit, also where vertices tie (the centres of the flat quads are equally near four).
+  Mesh m = grid(40);
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)
+    if (i % 3 == 0) m.vertices(i, 2) = 0.3f * std::sin(0.7f * m.vertices(i, 0)) * std::cos(0.5f * m.vertices(i, 1));
+  const RowMatrixXd V = m.vertices.cast<double>();
+  const TriangleSurface s(V, m, "sheet");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 42.0), h(-1.5, 1.5);
+  std::vector<Eigen::Vector3d> queries;
+  for (int k = 0; k < 2000; ++k) queries.emplace_back(u(rng), u(rng), h(rng));
+  for (int x = 0; x < 40; x += 3)
+    for (int y = 0; y < 40; y += 7) queries.emplace_back(x + 0.5, y + 0.5, 0.2);  // ties between vertices
+  const int last = static_cast<int>(V.rows()) - 1;
+  int checked = 0;
+  for (const Eigen::Vector3d& q : queries) {
+    const TriangleSurface::Hit plain = s.closest(q);
+    for (const int hint : {plain.vertex, std::max(0, plain.vertex - 1), std::min(last, plain.vertex + 41), 0, last,
+                           last + 10}) {
+      const TriangleSurface::Hit warm = s.closest(q, hint);
+      ASSERT_EQ(warm.vertex, plain.vertex) << q.transpose() << " hint " << hint;
+      ASSERT_EQ(warm.triangle, plain.triangle);
+      ASSERT_EQ(warm.point, plain.point);
+      ASSERT_EQ(warm.bary, plain.bary);
+      ASSERT_EQ(warm.border, plain.border);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 6 * static_cast<int>(queries.size()));
 }

@@ -135,6 +135,26 @@ TEST(SupernodalCholesky, RefactorisesNewValuesOnTheSameAnalysis) {
   EXPECT_TRUE((shared.solve(B).array() == s.solve(B).array()).all());
 }
 
+TEST(SupernodalCholesky, TheBlockSolveTreatsEachRightHandSideAlone) {
+  // The solve works a supernode's rows of all right-hand sides at once; each column still sees
+  // only its own arithmetic: three columns together (the ICP's x, y, z) give each column's
+  // one-column solution bit for bit, and all agree with Eigen's simplicial solve to 1e-12.
+  const Mesh surface = test_data::ellipsoid(24, 48);
+  const SpMat A = nicp_system(surface, 2.0);
+  SupernodalCholesky s;
+  s.analyse(A, block_nested_dissection(A, 4));
+  s.factorize(A);
+  const Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> eigens(A);
+  const Eigen::MatrixXd B = random_columns(A.rows(), 5, 3);
+  const Eigen::MatrixXd together = s.solve(B.leftCols(3)), five = s.solve(B);
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    const Eigen::MatrixXd alone = s.solve(B.col(j));
+    if (j < 3) EXPECT_TRUE((together.col(j).array() == alone.array()).all()) << j;
+    EXPECT_TRUE((five.col(j).array() == alone.array()).all()) << j;
+  }
+  EXPECT_LT(relative_difference(five, eigens.solve(B)), 1e-12);
+}
+
 TEST(SupernodalCholesky, ExplicitZerosInThePatternAreKept) {
   const SpMat full = random_block_spd(60, 4, 3, 21);
   SpMat holes = full;

@@ -62,8 +62,11 @@ class TriangleSurface {
   };
   // The closest point on the triangles around the nearest vertex (that vertex itself when it is
   // on no triangle). `normal` is the hit triangle's, turned so most of the surface faces +z,
-  // which makes normal tests independent of the file's winding.
-  Hit closest(const Eigen::Vector3d& q) const;
+  // which makes normal tests independent of the file's winding. `near_vertex`, a vertex close to q
+  // (the last answer for a point that moved a little), only speeds the search: the hit is the same.
+  Hit closest(const Eigen::Vector3d& q, int near_vertex = -1) const;
+  // The nearest vertex (the first of equally near ones in the tree's order), as closest() finds it.
+  std::uint32_t nearest_vertex(const Eigen::Vector3d& q, int near_vertex = -1) const;
 
   // The closest point on the triangles around the `neighbours` nearest vertices whose own normal
   // (as wound) is within acos(min_cosine) of `facing`, or, when none is (or `facing` is zero), on

@@ -25,6 +25,11 @@ struct SupernodalAnalysis {
   // among the factor's values (-1 above the diagonal: only the lower triangle is read).
   std::vector<int> pattern_outer, pattern_inner;
   std::vector<int64_t> entry_slot;
+  // The stored entries of A's lower triangle by the supernode they land in: supernode s's are
+  // entries[entry_start[s] .. entry_start[s + 1]), so a factorisation fills each block just
+  // before it works on it, while it is in cache.
+  std::vector<int> entries;
+  std::vector<int64_t> entry_start;
 
   int supernodes() const { return static_cast<int>(first_column.size()) - 1; }
   int64_t factor_values() const { return value_start.back(); }

@@ -15,6 +15,12 @@ namespace hyojo::registration {
 
 class SupernodalCholesky {
  public:
+  SupernodalCholesky() = default;
+  SupernodalCholesky(SupernodalCholesky&&) = default;
+  SupernodalCholesky& operator=(SupernodalCholesky&&) = default;
+  // Hands its factor's memory to the thread's next factorisation (see values_).
+  ~SupernodalCholesky();
+
   // Analyses A's pattern (its lower triangle) in the given fill-reducing order (see
   // analyse_supernodal); the analysis can be shared with other factorisations of the same pattern.
   void analyse(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order);
@@ -33,7 +39,11 @@ class SupernodalCholesky {
 
  private:
   std::shared_ptr<const SupernodalAnalysis> analysis_;
-  std::vector<double> values_;  // the supernodes' dense blocks (see SupernodalAnalysis)
+  // The supernodes' dense blocks (see SupernodalAnalysis). Tens of megabytes for a face template:
+  // a fresh allocation of that size comes from the system untouched, and its first touch page by
+  // page cost a scan as much as two factorisations, so a thread keeps the last one freed for its
+  // next factorisation (a database's next scan).
+  std::vector<double> values_;
   bool factorised_ = false;
 };
 

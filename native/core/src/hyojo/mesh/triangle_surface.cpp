@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 #include "hyojo/error.hpp"
 
@@ -100,21 +99,31 @@ TriangleSurface::TriangleSurface(const Eigen::Ref<const RowMatrixXd>& V, const M
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (int f = 0; f < static_cast<int>(tris_.size()); ++f)
     for (int k = 0; k < 3; ++k) incident_[fill[tris_[f][k]]++] = f;
-  std::unordered_map<std::uint64_t, int> edge_count;
-  edge_count.reserve(tris_.size() * 2);
+  // An edge is on the border when one triangle has it: sorted, the triangles' edges (key, slot)
+  // come in runs of one key, and a run of one is a border edge (faster than a hash map of a
+  // scan's half a million edges).
   auto key = [](int a, int b) {
     if (a > b) std::swap(a, b);
     return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
   };
-  for (const auto& t : tris_)
-    for (int k = 0; k < 3; ++k) ++edge_count[key(t[(k + 1) % 3], t[(k + 2) % 3])];
-  border_.resize(tris_.size());
+  std::vector<std::pair<std::uint64_t, int>> edges;  // (key, 3 * triangle + side)
+  edges.reserve(3 * tris_.size());
+  for (size_t f = 0; f < tris_.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      edges.emplace_back(key(tris_[f][(k + 1) % 3], tris_[f][(k + 2) % 3]), static_cast<int>(3 * f + k));
+  std::sort(edges.begin(), edges.end());
+  border_.assign(tris_.size(), {false, false, false});
+  for (size_t e = 0; e < edges.size();) {
+    size_t end = e + 1;
+    while (end < edges.size() && edges[end].first == edges[e].first) ++end;
+    if (end == e + 1) border_[edges[e].second / 3][edges[e].second % 3] = true;
+    e = end;
+  }
   wound_normals_.resize(tris_.size(), 3);
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   double abs_z = 0;
   for (size_t f = 0; f < tris_.size(); ++f) {
     const auto& t = tris_[f];
-    for (int k = 0; k < 3; ++k) border_[f][k] = edge_count[key(t[(k + 1) % 3], t[(k + 2) % 3])] == 1;
     const Eigen::Vector3d a = V.row(t[0]).transpose(), b = V.row(t[1]).transpose(), c = V.row(t[2]).transpose();
     const Eigen::Vector3d n = (b - a).cross(c - a);
     total += n;
@@ -134,11 +143,31 @@ TriangleSurface::TriangleSurface(const Eigen::Ref<const RowMatrixXd>& V, const M
   }
 }
 
-TriangleSurface::Hit TriangleSurface::closest(const Eigen::Vector3d& q) const {
+std::uint32_t TriangleSurface::nearest_vertex(const Eigen::Vector3d& q, int near_vertex) const {
   const float qf[3] = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
   std::uint32_t idx = 0;
   float d2 = 0;
+  if (near_vertex >= 0 && near_vertex < static_cast<int>(V_.rows())) {
+    // The tree visits its branches in the same order whatever the bound and prunes only branches
+    // farther than it, so with a bound just above the near vertex's distance it finds the same
+    // first nearest vertex as unbounded, skipping the branches between.
+    double hint = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double e = static_cast<double>(qf[d]) - static_cast<double>(xyz_[3 * near_vertex + d]);
+      hint += e * e;
+    }
+    nanoflann::KNNResultSet<float, std::uint32_t> found(1);
+    found.init(&idx, &d2);
+    d2 = static_cast<float>(hint * (1 + 1e-5) + 1e-30);  // above the tree's own (float) distance
+    tree_->findNeighbors(found, qf, nanoflann::SearchParams());
+    if (found.size() == 1) return idx;
+  }
   tree_->knnSearch(qf, 1, &idx, &d2);
+  return idx;
+}
+
+TriangleSurface::Hit TriangleSurface::closest(const Eigen::Vector3d& q, int near_vertex) const {
+  const std::uint32_t idx = nearest_vertex(q, near_vertex);
   Hit h = closest_around(q, &idx, 1, nullptr, 0.0);
   h.vertex = static_cast<int>(idx);
   if (h.triangle < 0) {

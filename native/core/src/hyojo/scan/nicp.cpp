@@ -184,7 +184,7 @@ class NonrigidIcp {
 #pragma omp parallel for schedule(dynamic, 256)
     for (int i = 0; i < n_; ++i) {
       const Eigen::Vector3d p = P.row(i).transpose();
-      const TriangleSurface::Hit h = scan_.closest(p);
+      const TriangleSurface::Hit h = scan_.closest(p, r_.vertex[i]);  // the template moved little since
       r_.closest.row(i) = h.point.transpose();
       r_.triangle[i] = h.triangle;
       r_.vertex[i] = h.vertex;

@@ -222,6 +222,8 @@ SupernodalAnalysis analyse_supernodal(const Eigen::SparseMatrix<double>& A_in, c
   a.row_start.assign(1, 0);
   a.value_start.assign(1, 0);
   a.entry_slot.assign(static_cast<size_t>(A->nonZeros()), -1);
+  a.entry_start.assign(1, 0);
+  a.entries.clear();
   std::vector<std::vector<int>> children(supernodes);
   std::vector<int> mark(n, -1), local(n, 0);
   for (int s = 0; s < supernodes; ++s) {
@@ -248,8 +250,11 @@ SupernodalAnalysis analyse_supernodal(const Eigen::SparseMatrix<double>& A_in, c
     if (m > l - f) children[a.supernode_of[a.rows[begin + (l - f)]]].push_back(s);
     for (int64_t r = 0; r < m; ++r) local[a.rows[begin + r]] = static_cast<int>(r);
     for (int j = f; j < l; ++j)
-      for (int q = p.col_ptr[j]; q < p.col_ptr[j + 1]; ++q)
+      for (int q = p.col_ptr[j]; q < p.col_ptr[j + 1]; ++q) {
         a.entry_slot[p.col_entry[q]] = a.value_start[s] + static_cast<int64_t>(j - f) * m + local[p.col_rows[q]];
+        a.entries.push_back(p.col_entry[q]);
+      }
+    a.entry_start.push_back(static_cast<int64_t>(a.entries.size()));
   }
   a.pattern_outer.assign(A->outerIndexPtr(), A->outerIndexPtr() + n + 1);
   a.pattern_inner.assign(A->innerIndexPtr(), A->innerIndexPtr() + A->nonZeros());

@@ -24,7 +24,18 @@ Supernode supernode(const SupernodalAnalysis& a, int s) {
           a.row_start[s + 1] - a.row_start[s]};
 }
 
+// The factor memory freed last on this thread, kept for its next factorisation.
+std::vector<double>& spare_values() {
+  thread_local std::vector<double> spare;
+  return spare;
+}
+
 }  // namespace
+
+SupernodalCholesky::~SupernodalCholesky() {
+  std::vector<double>& spare = spare_values();
+  if (values_.capacity() > spare.capacity()) spare.swap(values_);
+}
 
 void SupernodalCholesky::analyse(const Eigen::SparseMatrix<double>& A, const std::vector<int>& order) {
   analysis_ = std::make_shared<const SupernodalAnalysis>(analyse_supernodal(A, order));
@@ -40,10 +51,12 @@ void SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!analysis_) throw Error("sparse Cholesky: factorised before its pattern was analysed");
   const SupernodalAnalysis& a = *analysis_;
   if (!a.has_pattern_of(A)) throw Error("sparse Cholesky: the matrix's pattern is not the one analysed");
-  values_.assign(static_cast<size_t>(a.factor_values()), 0.0);
+  // Each block is zeroed and given A's entries when its turn comes (below), not in a pass over
+  // the whole factor first: a second trip through memory the size of the factor.
+  const size_t count = static_cast<size_t>(a.factor_values());
+  if (values_.capacity() < count && spare_values().capacity() >= count) values_.swap(spare_values());
+  values_.resize(count);
   const double* entries = A.valuePtr();
-  for (size_t k = 0; k < a.entry_slot.size(); ++k)
-    if (a.entry_slot[k] >= 0) values_[a.entry_slot[k]] = entries[k];
 
   const int supernodes = a.supernodes();
   std::vector<int> waiting(supernodes, -1), next_waiting(supernodes, -1), local(a.size, 0);
@@ -62,6 +75,9 @@ void SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
     const Supernode ss = supernode(a, s);
     const int last = ss.first + ss.columns;
     Block Ls(values_.data() + a.value_start[s], ss.rows, ss.columns);
+    Ls.setZero();
+    for (int64_t q = a.entry_start[s]; q < a.entry_start[s + 1]; ++q)
+      values_[a.entry_slot[a.entries[q]]] = entries[a.entries[q]];
     for (int64_t r = 0; r < ss.rows; ++r) local[a.rows[ss.row_begin + r]] = static_cast<int>(r);
     for (int d = waiting[s]; d != -1;) {
       const int after = next_waiting[d];

@@ -31,16 +31,19 @@ struct PoseEquations {
 };
 
 // The Tukey-weighted point-to-plane normal equations of a small rotation about `centre` and a
-// translation that move Q onto the scan.
+// translation that move Q onto the scan. near[i]: the nearest scan vertex of Q's row i at the last
+// pose (-1: none yet), updated; the pose moves little between iterations, so it speeds the search.
 PoseEquations rigid_equations(const RowMatrixXd& Q, const std::vector<Eigen::Vector3i>& tris,
-                              const TriangleSurface& scan, int count, const Eigen::RowVector3d& centre, double cut) {
+                              const TriangleSurface& scan, int count, const Eigen::RowVector3d& centre, double cut,
+                              std::vector<int>& near) {
   const RowMatrixXd N = vertex_normals(Q, tris);
   const double flip = plus_z_sign(N);
   return chunked_sum(
       count, PoseEquations{},
       [&](int i, PoseEquations& part) {
         const Eigen::Vector3d p = Q.row(i).transpose();
-        const TriangleSurface::Hit h = scan.closest(p);
+        const TriangleSurface::Hit h = scan.closest(p, near[i]);
+        near[i] = h.vertex;
         if (!h.has_plane() || h.border) return;
         if (flip * N.row(i).dot(h.normal.transpose()) < 0.5) return;
         const double r = h.normal.dot(p - h.point);
@@ -66,9 +69,10 @@ Similarity rigid_align(const RowMatrixXd& P, const std::vector<Eigen::Vector3i>&
   const Eigen::RowVector3d centre = P.topRows(data_n).colwise().mean();
   const int count = std::min(static_cast<int>(P.rows()), data_n);
   const double first = kFirstCutMm / kMillimetresPerCentimetre, fall = (kFirstCutMm - kLastCutMm) / kMillimetresPerCentimetre;
+  std::vector<int> near(static_cast<size_t>(std::max(count, 0)), -1);
   for (int it = 0; it < kRigidIterations; ++it) {
     const double cut = first - fall * it / (kRigidIterations - 1.0);
-    const PoseEquations e = rigid_equations(Q, tris, scan, count, centre, cut);
+    const PoseEquations e = rigid_equations(Q, tris, scan, count, centre, cut, near);
     if (e.A.trace() <= 0) break;
     const Eigen::Matrix<double, 6, 1> x = e.A.ldlt().solve(e.b);
     if (!x.allFinite()) break;
