@@ -135,10 +135,10 @@ TEST(SupernodalCholesky, RefactorisesNewValuesOnTheSameAnalysis) {
   EXPECT_TRUE((shared.solve(B).array() == s.solve(B).array()).all());
 }
 
-TEST(SupernodalCholesky, TheBlockSolveTreatsEachRightHandSideAlone) {
-  // The solve works a supernode's rows of all right-hand sides at once; each column still sees
-  // only its own arithmetic: three columns together (the ICP's x, y, z) give each column's
-  // one-column solution bit for bit, and all agree with Eigen's simplicial solve to 1e-12.
+TEST(SupernodalCholesky, EachRightHandSideIsSolvedAlone) {
+  // The solve takes all right-hand sides through the factor together; each column still sees only
+  // its own arithmetic: three columns together (the ICP's x, y, z) give each column's one-column
+  // solution bit for bit, and all agree with Eigen's simplicial solve to 1e-12.
   const Mesh surface = test_data::ellipsoid(24, 48);
   const SpMat A = nicp_system(surface, 2.0);
   SupernodalCholesky s;
