@@ -75,3 +75,28 @@ TEST(SurfaceWarp, AddsTheFieldToTheShapeAndItsLandmarks) {
   EXPECT_LT((shape.vertices.row(0) - before.row(0) - offsets.row(0)).norm(), 1e-3);
   EXPECT_LT((shape.landmarks.row(1) - Eigen::RowVector3d(0, -1, -0.2)).norm(), 1e-3);
 }
+
+TEST(SurfaceWarp, AKeptFactorisationServesOnlyItsOwnSystem) {
+  // The factorisation is kept between calls for the same system (a template and its landmark
+  // vertices): a repeat gives the same bits, new values on the same vertices are met, and other
+  // vertices or decays (other systems, more of them than are kept) are not served a wrong one.
+  const Mesh m = ellipsoid(16, 32);
+  const int n = m.vertex_count();
+  RowMatrixXd values(3, 3), other(3, 3);
+  values << 0.1, 0, 0, 0, -0.2, 0, 0, 0, 0.3;
+  other << -0.3, 0.1, 0, 0, 0, 0.2, 0.1, 0.1, 0.1;
+  const std::vector<int> at = {3, n / 2, n - 5}, elsewhere = {7, n / 3, n - 9};
+  const RowMatrixXd first = biharmonic_interpolate(m, n, at, values);
+  for (int round = 0; round < 2; ++round) {
+    EXPECT_TRUE((biharmonic_interpolate(m, n, at, values).array() == first.array()).all());
+    const RowMatrixXd moved = biharmonic_interpolate(m, n, at, other);
+    const RowMatrixXd shifted = biharmonic_interpolate(m, n, elsewhere, values);
+    const RowMatrixXd faded = biharmonic_interpolate(m, n, at, values, 2.0);
+    for (size_t k = 0; k < at.size(); ++k) {
+      EXPECT_LT((moved.row(at[k]) - other.row(k)).norm(), 1e-3 * other.row(k).norm()) << k;
+      EXPECT_LT((shifted.row(elsewhere[k]) - values.row(k)).norm(), 1e-3 * values.row(k).norm()) << k;
+      EXPECT_LT((faded.row(at[k]) - values.row(k)).norm(), 1e-2 * values.row(k).norm()) << k;
+    }
+    EXPECT_GT((faded - first).norm(), 1e-3 * first.norm());  // the decay changes the system
+  }
+}

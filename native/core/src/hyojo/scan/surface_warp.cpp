@@ -5,11 +5,49 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 
 #include "hyojo/error.hpp"
 
 namespace hyojo::registration {
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Factor = Eigen::SimplicialLDLT<SpMat>;
+
+bool same_matrix(const SpMat& a, const SpMat& b) {
+  return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
+         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()) &&
+         std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+}
+
+// The system depends only on the template and its landmark vertices, so every scan tracked onto a
+// template has the same one: the last few factorisations are kept for the process, found by the
+// matrix itself (compared exactly), and shared read-only between threads. The bits are those of
+// a factorisation made afresh.
+std::shared_ptr<const Factor> shared_factor(const SpMat& A) {
+  constexpr size_t kKept = 2;
+  static std::mutex lock;
+  static std::vector<std::pair<SpMat, std::shared_ptr<const Factor>>> kept;  // the most recent last
+  {
+    const std::lock_guard<std::mutex> guard(lock);
+    for (const auto& [matrix, factor] : kept)
+      if (same_matrix(matrix, A)) return factor;
+  }
+  auto made = std::make_shared<const Factor>(A);
+  if (made->info() != Eigen::Success) throw Error("surface interpolation: the system could not be factorised");
+  const std::lock_guard<std::mutex> guard(lock);
+  kept.emplace_back(A, made);
+  if (kept.size() > kKept) kept.erase(kept.begin());
+  return made;
+}
+
+}  // namespace
 
 std::vector<std::pair<int, int>> mesh_edges(const Mesh& topology, int n) {
   std::vector<std::pair<int, int>> edges;
@@ -39,7 +77,6 @@ RowMatrixXd biharmonic_interpolate(const Mesh& topology, int n, const std::vecto
   for (const auto& [i, j] : edges) degree[i] += 1, degree[j] += 1;
 
   // Row-normalised Laplacian: (L f)_i = f_i - mean of the neighbours (isolated vertices: 0).
-  using SpMat = Eigen::SparseMatrix<double>;
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(n + 2 * edges.size());
   for (int i = 0; i < n; ++i)
@@ -64,9 +101,8 @@ RowMatrixXd biharmonic_interpolate(const Mesh& topology, int n, const std::vecto
   SpMat D(n, n);
   D.setFromTriplets(d.begin(), d.end());
   A += D;
-  Eigen::SimplicialLDLT<SpMat> solver(A);
-  if (solver.info() != Eigen::Success) throw Error("surface interpolation: the system could not be factorised");
-  const Eigen::MatrixXd f = solver.solve(b);
+  A.makeCompressed();
+  const Eigen::MatrixXd f = shared_factor(A)->solve(b);
   if (!f.allFinite()) throw Error("surface interpolation: the solve diverged");
   return f;
 }
