@@ -17,6 +17,9 @@ constexpr double kStaticSurfaceRadiusMm = 8.0;  // a landmark's neighbourhood on
 // (within the scan's noise), so the final pose listens only to surface that did not move.
 constexpr double kFirstCutMm = 5.0, kLastCutMm = 1.5;
 constexpr int kRigidIterations = 30;
+// Every second vertex of the start shape is matched: six pose unknowns from thousands of points
+// barely move with half of them, and the closest-point queries were a tracked scan's largest cost.
+constexpr int kRigidStride = 2;
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -31,7 +34,7 @@ struct PoseEquations {
 };
 
 // The Tukey-weighted point-to-plane normal equations of a small rotation about `centre` and a
-// translation that move Q onto the scan. near[i]: the nearest scan vertex of Q's row i at the last
+// translation that move Q's rows 0, kRigidStride, ... below `count` onto the scan. near[i]: the nearest scan vertex of Q's row i at the last
 // pose (-1: none yet), updated; the pose moves little between iterations, so it speeds the search.
 PoseEquations rigid_equations(const RowMatrixXd& Q, const std::vector<Eigen::Vector3i>& tris,
                               const TriangleSurface& scan, int count, const Eigen::RowVector3d& centre, double cut,
@@ -39,8 +42,9 @@ PoseEquations rigid_equations(const RowMatrixXd& Q, const std::vector<Eigen::Vec
   const RowMatrixXd N = vertex_normals(Q, tris);
   const double flip = plus_z_sign(N);
   return chunked_sum(
-      count, PoseEquations{},
-      [&](int i, PoseEquations& part) {
+      (count + kRigidStride - 1) / kRigidStride, PoseEquations{},
+      [&](int m, PoseEquations& part) {
+        const int i = kRigidStride * m;
         const Eigen::Vector3d p = Q.row(i).transpose();
         const TriangleSurface::Hit h = scan.closest(p, near[i]);
         near[i] = h.vertex;
