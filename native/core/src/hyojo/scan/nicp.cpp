@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <variant>
 
 #include "hyojo/error.hpp"
 #include "hyojo/mesh/triangle_surface.hpp"
+#include "kept_for_the_process.hpp"
 #include "hyojo/scan/ldlt_rows.hpp"
 #include "hyojo/scan/nested_dissection.hpp"
 #include "hyojo/scan/single_threaded_blas.hpp"
@@ -46,19 +46,10 @@ void check_inputs(const Eigen::Ref<const RowMatrixXd>& T, const std::vector<Nicp
 // stage share one. An analysis is read-only once made and METIS gives one order for one pattern,
 // so sharing changes no result.
 std::shared_ptr<const SupernodalAnalysis> shared_analysis(const Eigen::SparseMatrix<double>& A) {
-  constexpr size_t kKept = 2;  // a template and an artist's mesh's fit, say
-  static std::mutex lock;
-  static std::vector<std::shared_ptr<const SupernodalAnalysis>> kept;  // the most recent last
-  {
-    const std::lock_guard<std::mutex> guard(lock);
-    for (const auto& a : kept)
-      if (a->has_pattern_of(A)) return a;
-  }
-  auto made = std::make_shared<const SupernodalAnalysis>(analyse_supernodal(A, block_nested_dissection(A, 4)));
-  const std::lock_guard<std::mutex> guard(lock);
-  kept.push_back(made);
-  if (kept.size() > kKept) kept.erase(kept.begin());
-  return made;
+  static KeptForTheProcess<SupernodalAnalysis> kept;  // a template and an artist's mesh's fit, say
+  return kept.find_or_make([&](const SupernodalAnalysis& a) { return a.has_pattern_of(A); }, [&] {
+    return std::make_shared<const SupernodalAnalysis>(analyse_supernodal(A, block_nested_dissection(A, 4)));
+  });
 }
 
 // The normal equations keep one sparsity pattern for the whole run (a full 4x4 block per vertex,

@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 
 #include "hyojo/error.hpp"
+#include "kept_for_the_process.hpp"
 
 namespace hyojo::registration {
 
@@ -27,24 +27,22 @@ bool same_matrix(const SpMat& a, const SpMat& b) {
 }
 
 // The system depends only on the template and its landmark vertices, so every scan tracked onto a
-// template has the same one: the last few factorisations are kept for the process, found by the
-// matrix itself (compared exactly), and shared read-only between threads. The bits are those of
-// a factorisation made afresh.
-std::shared_ptr<const Factor> shared_factor(const SpMat& A) {
-  constexpr size_t kKept = 2;
-  static std::mutex lock;
-  static std::vector<std::pair<SpMat, std::shared_ptr<const Factor>>> kept;  // the most recent last
-  {
-    const std::lock_guard<std::mutex> guard(lock);
-    for (const auto& [matrix, factor] : kept)
-      if (same_matrix(matrix, A)) return factor;
-  }
-  auto made = std::make_shared<const Factor>(A);
-  if (made->info() != Eigen::Success) throw Error("surface interpolation: the system could not be factorised");
-  const std::lock_guard<std::mutex> guard(lock);
-  kept.emplace_back(A, made);
-  if (kept.size() > kKept) kept.erase(kept.begin());
-  return made;
+// template has the same one: its factorisation is kept for the process, found by the matrix
+// itself (compared exactly). The bits are those of a factorisation made afresh.
+struct KeptFactor {
+  SpMat matrix;
+  Factor factor;
+};
+
+std::shared_ptr<const KeptFactor> shared_factor(const SpMat& A) {
+  static KeptForTheProcess<KeptFactor> kept;
+  return kept.find_or_make([&](const KeptFactor& k) { return same_matrix(k.matrix, A); }, [&] {
+    auto made = std::make_shared<KeptFactor>();
+    made->matrix = A;
+    made->factor.compute(A);
+    if (made->factor.info() != Eigen::Success) throw Error("surface interpolation: the system could not be factorised");
+    return std::shared_ptr<const KeptFactor>(std::move(made));
+  });
 }
 
 }  // namespace
@@ -102,7 +100,7 @@ RowMatrixXd biharmonic_interpolate(const Mesh& topology, int n, const std::vecto
   D.setFromTriplets(d.begin(), d.end());
   A += D;
   A.makeCompressed();
-  const Eigen::MatrixXd f = shared_factor(A)->solve(b);
+  const Eigen::MatrixXd f = shared_factor(A)->factor.solve(b);
   if (!f.allFinite()) throw Error("surface interpolation: the solve diverged");
   return f;
 }
