@@ -43,8 +43,9 @@ def test_hiragana_to_katakana():
 
 
 def test_half_width_and_combining_marks():
-    r = read_text("ｶﾞｯｺｳ")
+    r = read_text("ｶﾞｯｺｳ", options=Options(spelling=True))
     assert r.kana == "ガッコウ" and r.spans[0] == (0, 2)
+    assert read_text("ｶﾞｯｺｳ").kana == "ガッコー"  # as said, the written ウ holds the vowel
     assert read_text("か\u3099").kana == "ガ"
 
 
@@ -151,6 +152,21 @@ def test_fallbacks_never_refuse(text, kana, word):
     assert [w.word for w in r.warnings][:1] == ([word] if word else [w.word for w in r.warnings][:1])
     if word == "逓騎":
         assert r.kana.startswith("テーキ") and read_text(text, options=Options(spelling=True)).kana.startswith("テイキ")
+
+
+@pytest.mark.parametrize("text, said", [
+    # ウ after an o-row kana holds the vowel, with or without MeCab knowing the word; ウェ is one mora
+    ("ヒョウタンから", "ヒョータンカラ"), ("ガチョウを見た", "ガチョーオミタ"), ("ノウハウ", "ノーハウ"),
+    ("ソフトウェアの", "ソフトウェアノ"), ("ロープウェイで", "ロープウェイデ"),
+    # ヴ stays as written (UniDic says バ); エイ is held only where the dictionary holds it
+    ("エヴェレスト山", "エヴェレストサン"), ("クラスメイト達", "クラスメートタチ"), ("ゼイロン", "ゼイロン"),
+])
+def test_katakana_is_said_as_written(text, said):
+    if any("\u4e00" <= c <= "\u9fff" for c in text) and shutil.which("mecab") is None:
+        pytest.skip("needs the mecab program")
+    assert read_text(text).kana == said
+    # spelled as written, the kana stay as they are
+    assert read_text(text, options=Options(spelling=True)).kana.startswith(text[:2])
 
 
 def test_hiragana_particles_without_mecab_are_read_as_written():

@@ -243,10 +243,15 @@ def test_words(text, vowels, closures):
 @needs_mecab
 @pytest.mark.parametrize("text, said", [
     ("がっこう", "ガッコー"), ("とうきょう", "トーキョー"), ("そうだ", "ソーダ"), ("おもう", "オモウ"),
-    ("ガッコウ", "ガッコウ"),  # katakana is read as written
+    # katakana is read as written but for ウ after an o-row kana, held as said (ヒョウタン ヒョータン)
+    ("ガッコウ", "ガッコー"), ("ボウル", "ボール"),
 ])
 def test_hiragana_long_vowels_as_said(text, said):
     assert "".join(m.text for m in text_to_morae(text)) == said
+    assert "".join(m.text for m in text_to_morae(text, spelling=True)) == text.translate(HIRAGANA_TO_KATAKANA)
+
+
+HIRAGANA_TO_KATAKANA = {c: c + 0x60 for c in range(0x3041, 0x3097)}
 
 
 @pytest.mark.parametrize("text, where", [("か☃き", "☃"), ("abc", "'abc' at position 0"), ("qx", "q")])

@@ -15,6 +15,8 @@ needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["
 @pytest.mark.parametrize("text, spelled, said", [
     # a compound's voiced form (川 ガワ) is unvoiced where nothing precedes it to compound with
     ("川に落ちた", "カワニオチタ", "カワニオチタ"), ("小川", "オガワ", "オガワ"), ("その川を", "ソノカワオ", "ソノカワオ"),
+    # ... and ヅ, which the pronunciation says ズ, unvoices to ツ as spelled (作り UniDic ヅクリ, not スクリ)
+    ("簡素な作りの荷車", "カンソナツクリノニグルマ", "カンソナツクリノニグルマ"),
     # rendaku: a native noun cut off its compound is voiced (UniDic's iType), unless it already has
     # a voiced obstruent (Lyman's law: 手鏡 テカガミ)
     ("貯金箱に入れた", "チョキンバコニイレタ", "チョキンバコニイレタ"), ("誕生日", "タンジョウビ", "タンジョービ"),

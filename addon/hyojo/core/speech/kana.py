@@ -248,6 +248,11 @@ def _plan_text(text, options):
                 plan.kanji_runs.append((i, norm[i:j], spans[i:j]))
             elif not options.spelling and (_may_hold_particle(norm, i, j) or _has_long_vowel_spelling(norm[i:j])):
                 plan.particle_runs.append((i, norm[i:j], spans[i:j]))
+            elif not options.spelling and katakana_as_said(norm[i:j]) != norm[i:j]:
+                piece = Reading()
+                for c, span in zip(to_katakana(katakana_as_said(norm[i:j])), spans[i:j]):
+                    piece.add(c, *span)
+                plan.pieces[i] = (piece, j)
             i = j
         elif "0" <= c <= "9" and numbers.read_phone_number(norm, i):
             spelled, j = numbers.read_phone_number(norm, i)
@@ -347,9 +352,37 @@ def _join_unknown(words):
     return out
 
 
+# kana of the o row (and ョ ォ), after which a written ウ holds the vowel; of the e row, after which
+# a written イ is held or not as the dictionary says
+O_ROW = "オコゴソゾトドノホボポモヨロヲョォ"
+E_ROW = "エケゲセゼテデネヘベペメレェ"
+SMALL_KANA = "ァィゥェォャュョヮ"
+
+
+def is_katakana_word(text):
+    return bool(text) and all("\u30a1" <= c <= "\u30fa" or c == "ー" for c in text)
+
+
+def katakana_as_said(written, said=""):
+    """A word written in katakana is said as written (ヴァ stays ヴァ, where UniDic says バ), but for ウ
+    after an o-row kana, which holds the vowel (ガチョウ ガチョー, シンジョウ; not ウェ), and イ after an
+    e-row kana, held where the dictionary's pronunciation holds it (クラスメイト クラスメート, but グレイ)."""
+    out = []
+    for k, c in enumerate(written):
+        before, after = written[k - 1] if k else "", written[k + 1] if k + 1 < len(written) else ""
+        if c == "ウ" and before and before in O_ROW and not (after and after in SMALL_KANA):
+            c = "ー"
+        elif c == "イ" and before and before in E_ROW and len(said) == len(written) and said[k] == "ー":
+            c = "ー"
+        out.append(c)
+    return "".join(out)
+
+
 def _word_kana(word, spelling):
     if spelling:
         return _merge_reading(word.spelled, word.said)
+    if is_katakana_word(word.surface) and word.surface not in word_readings.SAID_AS:
+        return katakana_as_said(word.surface, word.said)
     return word_readings.SAID_AS.get(word.surface, word.said)
 
 
@@ -480,6 +513,8 @@ def _assemble_run(plan, norm, spans, words, fallback):
                                              dictionaries.INSTALL))
         elif _all_kana(word.surface):
             kana = to_katakana(word.surface)
+            if is_katakana_word(word.surface) and not plan.options.spelling:
+                kana = katakana_as_said(kana)
         elif word.surface in fallback:
             kana, message = fallback[word.surface]
             plan.warn(a, b, message)

@@ -224,7 +224,9 @@ def _unvoice_word_starts(words):
         # only kanji: written kana already say whether they are voiced (タ|バコ is a mis-cut タバコ)
         if w.initial in ("濁音形", "半濁音形") and is_kanji(w.surface[0]) \
                 and (k == 0 or words[k - 1].pos.startswith(NOT_COMPOUNDING)):
-            w.spelled, w.said = (r[:1].translate(UNVOICED) + r[1:] for r in (w.spelled, w.said))
+            # the pronunciation says ヅ and ヂ as ズ and ジ: unvoice what is spelled (作り ヅクリ ツクリ, not スクリ)
+            first = w.spelled[:1] if w.spelled[:1] in ("ヅ", "ヂ") else w.said[:1]
+            w.spelled, w.said = w.spelled[:1].translate(UNVOICED) + w.spelled[1:], first.translate(UNVOICED) + w.said[1:]
 
 
 VOICED = str.maketrans("カキクケコサシスセソタチツテトハヒフヘホ", "ガギグゲゴザジズゼゾダヂヅデドバビブベボ")
