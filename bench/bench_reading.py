@@ -2,7 +2,8 @@
 
 /usr/bin/python3 bench/bench_reading.py [--write-docs] [--limit N] [--wrong FILE] [--heldout TSV]
 Prints, per installed MeCab dictionary and for both modes (said, --spelling), the mora error
-rate, sentence accuracy, refusals and lip-closure recall/precision, the kinds of the places
+rate, sentence accuracy, refusals and lip-closure recall/precision (and Open JTalk's own reading,
+with an oracle of the two, where `open-jtalk` is installed), the kinds of the places
 read wrongly (default dictionary, as said), and the batch speed of `bin/hyojo morae --file`;
 --heldout also scores the default dictionary on sentences kept out of the repository and out
 of the tuning (bench/make_heldout_reading_corpus.py writes JSUT's 4001-5000); --write-docs puts
@@ -20,7 +21,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_common import REPO, write_docs_section  # noqa: E402
 from hyojo.core.speech import dictionary  # noqa: E402
 from hyojo.core.speech.kana import Options  # noqa: E402
-from hyojo.core.speech.reading_eval import ERROR_KINDS, read_corpus, score  # noqa: E402
+from hyojo.core.speech.morae import segment  # noqa: E402
+from hyojo.core.speech.reading_eval import ERROR_KINDS, read_corpus, score, score_readings  # noqa: E402
+import openjtalk_reading  # noqa: E402
 
 CORPUS = os.path.join(REPO, "blender_tests", "data", "jsut_basic5000", "basic5000_kana.tsv")
 PERCENT = 100.0
@@ -57,14 +60,34 @@ def kinds_line(result):
         "%s %d" % (kind, result.error_kinds[kind]) for kind in ERROR_KINDS))
 
 
+def open_jtalk_rows(sentences, ours):
+    """Open JTalk's own reading (its NJD rules on NAIST-jdic) scored like ours, and how many
+    sentences an oracle picking the better of the two per sentence would get exact."""
+    if not openjtalk_reading.available():
+        return ["(Open JTalk not installed: `sudo apt-get install open-jtalk open-jtalk-mecab-naist-jdic`)"], []
+    t0 = time.perf_counter()
+    theirs = score_readings(sentences, [(segment(kana, strict=False), []) for kana in
+                                        openjtalk_reading.read([s.text for s in sentences])])
+    table = [row("Open JTalk (NAIST-jdic, its own rules)", False, theirs)]
+    print(table[0], "(%.1f s)" % (time.perf_counter() - t0), flush=True)
+    both_wrong = {w[0] for w in ours.wrong} & {w[0] for w in theirs.wrong}
+    oracle = ("An oracle taking, sentence by sentence, whichever of Hyojo's reading and Open JTalk's is "
+              "right would get %.1f%% exact (Hyojo alone %.1f%%, Open JTalk alone %.1f%%)." % (
+                  PERCENT * (1 - len(both_wrong) / len(sentences)), PERCENT * ours.to_dict()["sentence_accuracy"],
+                  PERCENT * theirs.to_dict()["sentence_accuracy"]))
+    print(oracle)
+    return table, ["", oracle]
+
+
 def heldout(path):
-    """The default dictionary, as said, on the held-out sentences."""
+    """The default dictionary, as said, on the held-out sentences (and Open JTalk's reading)."""
     sentences = read_corpus(path)
     main = dictionary.installed_dictionaries()[0]
     result = score(sentences, Options(dictionary=main.name))
+    theirs, oracle = open_jtalk_rows(sentences, result)
     lines = ["%d held-out sentences (%s to %s, kept out of the repository):" % (
-        len(sentences), sentences[0].key, sentences[-1].key), ""] + HEADER + [row(main.name, False, result),
-                                                                            "", kinds_line(result)]
+        len(sentences), sentences[0].key, sentences[-1].key), ""] + HEADER + [row(main.name, False, result)] + \
+        theirs + ["", kinds_line(result)] + oracle
     print("\n".join(lines))
     return lines
 
@@ -77,7 +100,7 @@ def main():
     parser.add_argument("--heldout", help="a TSV of held-out sentences to score as well")
     args = parser.parse_args()
     sentences = read_corpus(CORPUS, args.limit)
-    rows, kinds = list(HEADER), ""
+    rows, kinds, ours = list(HEADER), "", None
     for d in dictionary.installed_dictionaries():
         for spelling in (False, True):
             t0 = time.perf_counter()
@@ -85,15 +108,17 @@ def main():
             rows.append(row(d.name, spelling, result))
             print(rows[-1], "(%.1f s)" % (time.perf_counter() - t0), flush=True)
             if d == dictionary.installed_dictionaries()[0] and not spelling:
-                kinds = kinds_line(result)
+                kinds, ours = kinds_line(result), result
                 if args.wrong:
                     with open(args.wrong, "w", encoding="utf-8") as f:
                         json.dump(result.wrong, f, ensure_ascii=False, indent=0)
+    theirs, oracle = open_jtalk_rows(sentences, ours)
+    rows += theirs
     print(kinds)
     load = os.getloadavg()[0]  # a busy machine slows the batch: say how busy it was
     speed = batch_speed(sentences)
     lines = ["%d JSUT basic5000 sentences (`make bench-reading`):" % len(sentences), ""] + rows + [
-        "", kinds, "",
+        "", kinds] + oracle + ["",
         "`bin/hyojo morae --file` on the same sentences: %.0f lines/s, start-up included (load average "
         "%.1f on %d cores when measured)." % (speed, load, os.cpu_count())]
     print(lines[-1])

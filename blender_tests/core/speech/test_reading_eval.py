@@ -8,7 +8,7 @@ import pytest
 from hyojo.core.speech.dictionary import BY_NAME
 from hyojo.core.speech.kana import Options
 from hyojo.core.speech.morae import segment
-from hyojo.core.speech.reading_eval import error_places, read_corpus, score, tokens
+from hyojo.core.speech.reading_eval import error_places, read_corpus, score, score_readings, tokens
 
 CORPUS = os.path.join(os.path.dirname(__file__), "..", "..", "data", "jsut_basic5000", "basic5000_kana.tsv")
 needs_unidic = pytest.mark.skipif(shutil.which("mecab") is None or not BY_NAME["unidic"].installed(),
@@ -51,3 +51,26 @@ def test_first_hundred_sentences():
     assert result["mora_error_rate"] <= 0.0115, result
     assert result["sentence_accuracy"] >= 0.86, result
     assert result["closure_recall"] >= 0.98 and result["closure_precision"] >= 0.97, result
+
+
+def _open_jtalk_reading():
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "bench"))
+    try:
+        import openjtalk_reading
+    finally:
+        sys.path.pop(0)
+    return openjtalk_reading
+
+
+def test_open_jtalk_reads_with_the_silent_voice():
+    # make bench-reading compares Hyojo's reading with Open JTalk's; Debian ships Open JTalk without
+    # a voice, and the bench writes the smallest one it loads
+    reader = _open_jtalk_reading()
+    if not reader.available():
+        pytest.skip("needs open-jtalk and open-jtalk-mecab-naist-jdic")
+    films, one_stick = reader.read(["映画を観光地で見た。", "一本"])
+    assert films.startswith("エーガヲカンコーチデミタ") and one_stick == "イッポン"
+    result = score_readings(read_corpus(CORPUS, limit=5), [(segment(k, strict=False), []) for k in
+                                                           reader.read([s.text for s in read_corpus(CORPUS, limit=5)])])
+    assert result.sentences == 5 and result.morae > 100 and result.errors < result.morae

@@ -157,8 +157,12 @@ class Score:
 
 def score(sentences, options=None):
     """Read every sentence in one batch and compare it with its reference kana."""
+    return score_readings(sentences, texts_to_morae([s.text for s in sentences], options or Options()))
+
+
+def score_readings(sentences, read):
+    """Compare readings made elsewhere, (morae, warnings) per sentence, with the reference kana."""
     result = Score()
-    read = texts_to_morae([s.text for s in sentences], options or Options())
     for sentence, (morae, warnings) in zip(sentences, read):
         ours = tokens(morae)
         reference = tokens(segment(sentence.kana, strict=False))
