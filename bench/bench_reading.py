@@ -64,7 +64,7 @@ def open_jtalk_rows(sentences, ours):
     """Open JTalk's own reading (its NJD rules on NAIST-jdic) scored like ours, and how many
     sentences an oracle picking the better of the two per sentence would get exact."""
     if not openjtalk_reading.available():
-        return ["(Open JTalk not installed: `sudo apt-get install open-jtalk open-jtalk-mecab-naist-jdic`)"], []
+        return [], ["", "(Open JTalk not installed: `sudo apt-get install open-jtalk open-jtalk-mecab-naist-jdic`)"]
     t0 = time.perf_counter()
     theirs = score_readings(sentences, [(segment(kana, strict=False), []) for kana in
                                         openjtalk_reading.read([s.text for s in sentences])])

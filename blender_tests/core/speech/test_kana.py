@@ -5,6 +5,7 @@ import pytest
 
 from hyojo.core.errors import HyojoError
 from hyojo.core.speech.kana import Options, read_text, romaji_to_katakana, to_katakana
+from hyojo.core.speech.kana_chart import is_kanji
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
 
@@ -162,7 +163,7 @@ def test_fallbacks_never_refuse(text, kana, word):
     ("エヴェレスト山", "エヴェレストサン"), ("クラスメイト達", "クラスメートタチ"), ("ゼイロン", "ゼイロン"),
 ])
 def test_katakana_is_said_as_written(text, said):
-    if any("\u4e00" <= c <= "\u9fff" for c in text) and shutil.which("mecab") is None:
+    if any(is_kanji(c) for c in text) and shutil.which("mecab") is None:
         pytest.skip("needs the mecab program")
     assert read_text(text).kana == said
     # spelled as written, the kana stay as they are

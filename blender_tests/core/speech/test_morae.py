@@ -5,6 +5,7 @@ import shutil
 import pytest
 
 from hyojo.core.errors import HyojoError
+from hyojo.core.speech.kana import to_katakana
 from hyojo.core.speech.morae import kana_for, segment, text_to_morae, vowels
 
 needs_mecab = pytest.mark.skipif(shutil.which("mecab") is None, reason="needs the mecab program")
@@ -248,10 +249,7 @@ def test_words(text, vowels, closures):
 ])
 def test_hiragana_long_vowels_as_said(text, said):
     assert "".join(m.text for m in text_to_morae(text)) == said
-    assert "".join(m.text for m in text_to_morae(text, spelling=True)) == text.translate(HIRAGANA_TO_KATAKANA)
-
-
-HIRAGANA_TO_KATAKANA = {c: c + 0x60 for c in range(0x3041, 0x3097)}
+    assert "".join(m.text for m in text_to_morae(text, spelling=True)) == to_katakana(text)
 
 
 @pytest.mark.parametrize("text, where", [("か☃き", "☃"), ("abc", "'abc' at position 0"), ("qx", "q")])

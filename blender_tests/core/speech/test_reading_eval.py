@@ -71,6 +71,6 @@ def test_open_jtalk_reads_with_the_silent_voice():
         pytest.skip("needs open-jtalk and open-jtalk-mecab-naist-jdic")
     films, one_stick = reader.read(["映画を観光地で見た。", "一本"])
     assert films.startswith("エーガヲカンコーチデミタ") and one_stick == "イッポン"
-    result = score_readings(read_corpus(CORPUS, limit=5), [(segment(k, strict=False), []) for k in
-                                                           reader.read([s.text for s in read_corpus(CORPUS, limit=5)])])
+    sentences = read_corpus(CORPUS, limit=5)
+    result = score_readings(sentences, [(segment(k, strict=False), []) for k in reader.read([s.text for s in sentences])])
     assert result.sentences == 5 and result.morae > 100 and result.errors < result.morae

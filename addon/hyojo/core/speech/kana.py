@@ -248,9 +248,9 @@ def _plan_text(text, options):
                 plan.kanji_runs.append((i, norm[i:j], spans[i:j]))
             elif not options.spelling and (_may_hold_particle(norm, i, j) or _has_long_vowel_spelling(norm[i:j])):
                 plan.particle_runs.append((i, norm[i:j], spans[i:j]))
-            elif not options.spelling and katakana_as_said(norm[i:j]) != norm[i:j]:
+            elif not options.spelling and (said := katakana_as_said(norm[i:j])) != norm[i:j]:
                 piece = Reading()
-                for c, span in zip(to_katakana(katakana_as_said(norm[i:j])), spans[i:j]):
+                for c, span in zip(to_katakana(said), spans[i:j]):
                     piece.add(c, *span)
                 plan.pieces[i] = (piece, j)
             i = j
@@ -354,9 +354,9 @@ def _join_unknown(words):
 
 # kana of the o row (and ョ ォ), after which a written ウ holds the vowel; of the e row, after which
 # a written イ is held or not as the dictionary says
-O_ROW = "オコゴソゾトドノホボポモヨロヲョォ"
-E_ROW = "エケゲセゼテデネヘベペメレェ"
-SMALL_KANA = "ァィゥェォャュョヮ"
+O_ROW = frozenset("オコゴソゾトドノホボポモヨロヲョォ")
+E_ROW = frozenset("エケゲセゼテデネヘベペメレェ")
+SMALL_KANA = frozenset("ァィゥェォャュョヮ")
 
 
 def is_katakana_word(text):
@@ -369,10 +369,10 @@ def katakana_as_said(written, said=""):
     e-row kana, held where the dictionary's pronunciation holds it (クラスメイト クラスメート, but グレイ)."""
     out = []
     for k, c in enumerate(written):
-        before, after = written[k - 1] if k else "", written[k + 1] if k + 1 < len(written) else ""
-        if c == "ウ" and before and before in O_ROW and not (after and after in SMALL_KANA):
+        before, after = written[k - 1:k], written[k + 1:k + 2]  # '' at the ends, in no set
+        if c == "ウ" and before in O_ROW and after not in SMALL_KANA:
             c = "ー"
-        elif c == "イ" and before and before in E_ROW and len(said) == len(written) and said[k] == "ー":
+        elif c == "イ" and before in E_ROW and len(said) == len(written) and said[k] == "ー":
             c = "ー"
         out.append(c)
     return "".join(out)

@@ -34,8 +34,9 @@ struct PoseEquations {
 };
 
 // The Tukey-weighted point-to-plane normal equations of a small rotation about `centre` and a
-// translation that move Q's rows 0, kRigidStride, ... below `count` onto the scan. near[i]: the nearest scan vertex of Q's row i at the last
-// pose (-1: none yet), updated; the pose moves little between iterations, so it speeds the search.
+// translation that move Q's rows 0, kRigidStride, ... below `count` onto the scan. near[i]: the
+// nearest scan vertex of Q's row i at the last pose (-1: none yet), updated; the pose moves little
+// between iterations, so it speeds the search.
 PoseEquations rigid_equations(const RowMatrixXd& Q, const std::vector<Eigen::Vector3i>& tris,
                               const TriangleSurface& scan, int count, const Eigen::RowVector3d& centre, double cut,
                               std::vector<int>& near) {
